@@ -2,7 +2,7 @@
 import importlib
 import sys
 
-NAMES = ("sph", "dem", "flume")
+NAMES = ("sph", "dem", "flume", "study_sph", "study_dem")
 
 
 def main(argv=None):
