@@ -7,7 +7,11 @@ second; target <= 58 s).
 Scene (fixed by the issue): Xie test 1 (T = 1.17 s, H = 0.05 m, h = 0.30 m), paddle 3.5 m from
 the wall, dp = 0.01 m (H/dp = 5), h = 1.41 dp, c0 = 20 sqrt(g h), CFL 0.2, Laminar+SPS,
 density diffusion 0.1 of the **Fourtakas et al. (2019)** type (DualSPHysics DDT type 2),
-symplectic integrator, Wendland kernel, no XSPH, AWAS absorption, 2 threads.
+Wendland kernel, no XSPH, AWAS absorption, 2 threads, and the **Verlet** integrator with an
+Euler step every 40 (DualSPHysics' default ``StepAlgorithm``; one force evaluation per step, as
+the peer's 193,244 steps in 19 min show: 5.9 ms per step is one evaluation of 11k particles at
+its 2.3 M per s). ``--integrator symplectic`` or ``predictor_corrector`` times the two-evaluation
+schemes on the same scene.
 
 Reported: wall seconds per simulated second over the run after a compile warm-up (the number
 DualSPHysics' 72 s compares with), solver-only share, the Python overhead of the paddle loop
@@ -31,13 +35,13 @@ PEER_WALL_PER_SIM_S = 72.0
 TARGET_WALL_PER_SIM_S = 58.0
 
 
-def scene_section(dp=0.01, periods=8, spinup=5, quick=False):
+def scene_section(dp=0.01, periods=8, spinup=5, quick=False, integrator="verlet"):
     sec = {
         "dp": dp, "paddle_x": 3.5,
         "physics": {"kernel": "wendland", "coefh": 1.41, "coefsound": 20.0,
                     "viscosity": "laminar_sps", "density_diffusion": "fourtakas", "delta": 0.1,
                     "xsph_eps": 0.0},
-        "solver": {"cfl": 0.2, "integrator": "symplectic"},
+        "solver": {"cfl": 0.2, "integrator": integrator},
         "wavemaker": {"absorption": "awas", "order": 1, "ramp_periods": 2},
         "run": {"spinup_periods": min(spinup, max(periods - 1, 0)),
                 "stored_periods": max(periods - min(spinup, max(periods - 1, 0)), 1),
@@ -52,7 +56,8 @@ def scene_section(dp=0.01, periods=8, spinup=5, quick=False):
 
 def profile_step(sim, n=20):
     """Where a step's time goes: the full compiled step vs one force evaluation
-    (``sph_loops.evaluate_rates``, called twice per step) on the same state. Returns a dict
+    (``sph_loops.evaluate_rates``, once per Verlet step, twice per symplectic or
+    predictor-corrector step) on the same state. Returns a dict
     (or the reason it could not run: the core's loop signatures may change)."""
     import statistics
 
@@ -78,8 +83,10 @@ def profile_step(sim, n=20):
             st.append((time.perf_counter() - t0) / (n // 5 or 1))
         pairs = float(r[-1]) if isinstance(r, tuple) else float(ws["n_neighbours"].sum())
         e, s_ = statistics.median(ev), statistics.median(st)
+        k = 1 if sim.options.integrator == "verlet" else 2
         return dict(ms_per_step=1e3 * s_, ms_per_force_evaluation=1e3 * e,
-                    force_share_of_step=2 * e / s_, rest_of_step_ms=1e3 * (s_ - 2 * e),
+                    evaluations_per_step=k,
+                    force_share_of_step=k * e / s_, rest_of_step_ms=1e3 * (s_ - k * e),
                     pairs_per_evaluation=pairs, ns_per_pair=1e9 * e / max(pairs, 1.0),
                     n_particles=int(sim.x.size), threads=sim.threads)
     except Exception as exc:        # pragma: no cover - depends on the core's internals
@@ -92,6 +99,8 @@ def main(argv=None) -> int:
     ap.add_argument("--periods", type=int, default=8)
     ap.add_argument("--spinup", type=int, default=5)
     ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--integrator", default="verlet",
+                    choices=["verlet", "symplectic", "predictor_corrector"])
     ap.add_argument("--t-end", type=float, default=None,
                     help="stop at this simulated time [s] (a rate measurement shorter than "
                          "--periods; no standing-wave errors then)")
@@ -106,7 +115,7 @@ def main(argv=None) -> int:
     from fluid_stage.flume_validation import analyse
 
     dp = 0.025 if args.quick else 0.01
-    sec = scene_section(dp, args.periods, args.spinup, args.quick)
+    sec = scene_section(dp, args.periods, args.spinup, args.quick, args.integrator)
     plan = F.plan_from_args(None, "xie1", sec)
     if args.t_end is not None:
         plan.t_end = min(plan.t_end, plan.dt_frame * max(1, round(args.t_end / plan.dt_frame)))
@@ -131,6 +140,7 @@ def main(argv=None) -> int:
         row.update(
             scene=dict(case="xie1", paddle_x=plan.paddle_x, dp=dp, coefh=1.41,
                        coefsound=20.0, cfl=0.2, viscosity="laminar_sps",
+                       integrator=args.integrator,
                        density_diffusion="fourtakas 0.1", absorption="awas"),
             ms_per_step=1000 * s["wall_s"] / s["steps"],
             cpu_s_per_sim_s=cpu / s["t_end"],

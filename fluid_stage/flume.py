@@ -112,8 +112,13 @@ FLUME_SCHEMA = {
             "properties": {
                 "cfl": {"type": "number", "exclusiveMinimum": 0, "exclusiveMaximum": 1,
                         "default": 0.2},
-                "integrator": {"enum": ["predictor_corrector", "symplectic"],
-                               "default": "symplectic"},
+                "integrator": {"enum": ["predictor_corrector", "symplectic", "verlet"],
+                               "default": "symplectic",
+                               "description": "predictor_corrector (the paper, Monaghan 1995), "
+                                              "symplectic (2 force evaluations per step) or "
+                                              "verlet (1 per step, DualSPHysics' default)"},
+                "verlet_steps": {"type": "integer", "minimum": 2, "default": 40,
+                                 "description": "Verlet: one Euler step every this many"},
                 "density_band": {"type": "number", "exclusiveMinimum": 0, "maximum": 1,
                                  "default": 0.1},
             },

@@ -102,8 +102,20 @@ def sps_stress_over_rho2(dudx, dudz, dwdx, dwdz, rho, smagorinsky_cs, blin_ci, s
 @njit(**JIT)
 def hydrostatic_density_difference(rho0, stiffness_b, gamma, gravity, dz_ab):
     """rho^H_b - rho^H_a for a hydrostatic column, dz_ab = z_a - z_b (Fourtakas et al. 2019):
-    rho0 [(1 + rho0 g (z_a - z_b) / B)^(1/gamma) - 1]."""
-    return rho0 * ((1.0 + rho0 * gravity * dz_ab / stiffness_b) ** (1.0 / gamma) - 1.0)
+    rho0 [(1 + x)^(1/gamma) - 1], x = rho0 g (z_a - z_b) / B.
+
+    A pair never spans more than the kernel support, so |x| = gamma g |dz| / c0^2 is ~1e-3 in
+    every scene here; there the binomial series to x^4 is used (truncation < 3e-8 relative
+    for |x| <= 0.02), because a ``pow`` per pair more than doubled the cost of a force
+    evaluation (44 vs 19 ns per pair, ``python -m benchmarks flume --profile``). Larger |x|
+    falls back to the exact power."""
+    x = rho0 * gravity * dz_ab / stiffness_b
+    if abs(x) > 0.02:
+        return rho0 * ((1.0 + x) ** (1.0 / gamma) - 1.0)
+    m = 1.0 / gamma
+    # (1+x)^m - 1 = m x [1 + (m-1) x/2 (1 + (m-2) x/3 (1 + (m-3) x/4))]
+    return rho0 * m * x * (1.0 + 0.5 * (m - 1.0) * x * (1.0 + (m - 2.0) * x / 3.0
+                                                        * (1.0 + 0.25 * (m - 3.0) * x)))
 
 
 @njit(**JIT)

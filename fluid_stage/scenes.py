@@ -91,7 +91,8 @@ SCHEMA = {
             "properties": {
                 "t_end": _POS,
                 "cfl": {"type": "number", "exclusiveMinimum": 0, "exclusiveMaximum": 1},
-                "integrator": {"enum": ["predictor_corrector", "symplectic"]},
+                "integrator": {"enum": ["predictor_corrector", "symplectic", "verlet"]},
+                "verlet_steps": {"type": "integer", "minimum": 2},
                 "dt_min_factor": _POS,
                 "density_band": {"type": "number", "exclusiveMinimum": 0, "maximum": 1},
                 "cells_per_support": {"enum": [1, 2, 3]},
@@ -198,7 +199,8 @@ def load_scene(path) -> dict:
 def solver_options(cfg: dict) -> SolverOptions:
     g, s = cfg["geometry"], cfg["solver"]
     kw = dict(cfg.get("physics", {}))
-    for key in ("cfl", "integrator", "dt_min_factor", "density_band", "cells_per_support"):
+    for key in ("cfl", "integrator", "verlet_steps", "dt_min_factor", "density_band",
+                "cells_per_support"):
         if key in s:
             kw[key] = s[key]
     return SolverOptions(dp=float(g["dp"]), water_depth=float(g["water_height"]), **kw)

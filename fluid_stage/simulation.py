@@ -25,7 +25,8 @@ log = logging.getLogger("fluid_stage")
 VISCOSITY_MODELS = {"laminar_sps": L.VISC_LAMINAR_SPS, "artificial": L.VISC_ARTIFICIAL,
                     "laminar": L.VISC_LAMINAR}
 DENSITY_DIFFUSION = {"none": 0, "molteni": 1, "fourtakas": 2}
-INTEGRATORS = {"predictor_corrector": 0, "symplectic": 1}
+INTEGRATORS = {"predictor_corrector": L.INTEGRATOR_PC, "symplectic": L.INTEGRATOR_SYMPLECTIC,
+               "verlet": L.INTEGRATOR_VERLET}
 HEALTH_NAMES = {L.ERR_NAN: "non-finite value (NaN/inf) in position, velocity or density",
                 L.ERR_DENSITY: "density outside the allowed band",
                 L.ERR_LEFT_DOMAIN: "fluid particle left the domain",
@@ -63,7 +64,8 @@ class SolverOptions:
     xsph_eps: float = 0.5                      # Eq. 11; 0 switches XSPH off
     density_diffusion: str = "none"            # "none" (paper) | "molteni" | "fourtakas"
     delta: float = 0.1                         # density diffusion coefficient
-    integrator: str = "predictor_corrector"    # (Monaghan 1995, paper) | "symplectic"
+    integrator: str = "predictor_corrector"    # (Monaghan 1995, paper) | "symplectic" | "verlet"
+    verlet_steps: int = 40                     # Verlet: one Euler step every this many steps
     cfl: float = 0.2
     dt_min_factor: float = 1.0e-3              # dt floor = factor * CFL h / c0
     density_band: float = 0.1                  # allowed |rho/rho0 - 1| (fluid)
@@ -110,6 +112,8 @@ def check_options(opt: SolverOptions):
         bad("density_diffusion", sorted(DENSITY_DIFFUSION))
     if opt.integrator not in INTEGRATORS:
         bad("integrator", sorted(INTEGRATORS))
+    if not (isinstance(opt.verlet_steps, int) and opt.verlet_steps >= 2):
+        bad("verlet_steps", "an integer >= 2 (DualSPHysics' default: 40)")
     if opt.coefsound < 5:
         bad("coefsound", "a number >= 5 (weak compressibility needs c0 >= 5 sqrt(g h))")
     if opt.cfl >= 1:
@@ -162,6 +166,7 @@ def pack_parameters(opt: SolverOptions, domain, cell_margin_in_h=0.1):
     ip[L.I_VISCOSITY] = VISCOSITY_MODELS[opt.viscosity]
     ip[L.I_DIFFUSION] = DENSITY_DIFFUSION[opt.density_diffusion]
     ip[L.I_INTEGRATOR] = INTEGRATORS[opt.integrator]
+    ip[L.I_VERLET_STEPS] = opt.verlet_steps
     ip[L.I_NCX] = ncx
     ip[L.I_NCZ] = ncz
     ip[L.I_REACH] = reach
@@ -231,6 +236,9 @@ class Simulation:
         n_cells = int(self.ip[L.I_NCX] * self.ip[L.I_NCZ])
         f = lambda: np.zeros(n)  # noqa: E731
         self.tau_xx, self.tau_xz, self.tau_zz = f(), f(), f()
+        # Verlet's phi^{n-1} (one element each when another integrator runs)
+        nv = n if options.integrator == "verlet" else 1
+        self.u_m1, self.w_m1, self.rho_m1 = np.zeros(nv), np.zeros(nv), np.zeros(nv)
         self._ws = dict(
             x0=f(), z0=f(), u0=f(), w0=f(), rho0_arr=f(), ax=f(), az=f(), drho=f(),
             u_xsph=f(), w_xsph=f(), tau_xx_new=f(), tau_xz_new=f(), tau_zz_new=f(),
@@ -312,7 +320,8 @@ class Simulation:
                           ws["tau_xz_new"], ws["tau_zz_new"], ws["p_over_rho2"],
                           ws["n_neighbours"], ws["mu_max"], ws["visc_total"], ws["flag"],
                           ws["cell_id"], ws["cell_start"], ws["order"], ws["tmp_i8"],
-                          ws["tmp_i32"], ws["tmp_i64"], self._istatus, self._fstatus)
+                          ws["tmp_i32"], ws["tmp_i64"], self.u_m1, self.w_m1, self.rho_m1,
+                          self._istatus, self._fstatus)
         finally:
             numba.set_parallel_chunksize(old_chunk)
         ist, fst = self._istatus, self._fstatus

@@ -68,11 +68,16 @@ N_FPARAMS = 26
 I_KERNEL = 0         # 0 cubic, 1 wendland
 I_VISCOSITY = 1      # 0 laminar+SPS, 1 artificial, 2 laminar
 I_DIFFUSION = 2      # 0 none, 1 Molteni-Colagrossi 2009, 2 Fourtakas 2019
-I_INTEGRATOR = 3     # 0 predictor-corrector (Monaghan 1995), 1 symplectic
+I_INTEGRATOR = 3     # 0 predictor-corrector (Monaghan 1995), 1 symplectic, 2 Verlet
 I_NCX = 4
 I_NCZ = 5
 I_REACH = 6
-N_IPARAMS = 7
+I_VERLET_STEPS = 7   # Verlet: every this many steps one Euler step (Monaghan 1989; DualSPHysics 40)
+N_IPARAMS = 8
+
+INTEGRATOR_PC = 0
+INTEGRATOR_SYMPLECTIC = 1
+INTEGRATOR_VERLET = 2
 
 VISC_LAMINAR_SPS = 0
 VISC_ARTIFICIAL = 1
@@ -92,7 +97,8 @@ S_STEP = 1
 S_INDEX = 2
 S_STEPS_DONE = 3
 S_EVALS_DONE = 4
-N_ISTATUS = 5
+S_VERLET_COUNT = 5   # steps since the last Euler step of the Verlet scheme (kept across calls)
+N_ISTATUS = 6
 S_TIME = 0
 S_VALUE = 1
 S_DT = 2
@@ -564,6 +570,107 @@ def second_half_step(dt, x, z, u, w, rho, kind, x0, z0, u0, w0, rho0_arr,
         cell_id[a] = cell_of(x[a], z[a], gx0, gz0, cs, ncx, ncz)
 
 
+@njit(**JIT_PARALLEL)
+def verlet_step(dt, euler, x, z, u, w, rho, kind, u_m1, w_m1, rho_m1,
+                ax, az, drho, u_xsph, w_xsph, tau_xx, tau_xz, tau_zz,
+                tau_xx_new, tau_xz_new, tau_zz_new, p_over_rho2, cell_id, fp, ip, flag):
+    """One step of the Verlet scheme (Verlet 1967; Monaghan 1989; DualSPHysics'
+    ``StepAlgorithm`` 1): one force evaluation per step, from the rates at t^n,
+
+        v^{n+1} = v^{n-1} + 2 dt a^n,  rho^{n+1} = rho^{n-1} + 2 dt drho^n,
+        r^{n+1} = r^n + dt v_xsph^n + dt^2/2 a^n,
+
+    and, when ``euler`` (every ``verlet_steps`` steps and on the first), the first-order
+    v^{n+1} = v^n + dt a^n, rho^{n+1} = rho^n + dt drho^n that decouples the odd and even
+    sequences of the leapfrog. ``u_m1, w_m1, rho_m1`` hold phi^{n-1} on entry and phi^n on
+    exit. With a variable dt the leapfrog uses dt (as DualSPHysics). Boundaries: density as the
+    fluid, clipped at rho0 (no suction); moving boundaries at the prescribed velocity. Takes
+    over the SPS stress of this evaluation, updates P/rho^2 and the cell index, sets the
+    health flags (as :func:`second_half_step`)."""
+    n = x.size
+    rho_ref = fp[F_RHO0]
+    stiffness_b = fp[F_B]
+    gamma = fp[F_GAMMA]
+    band = fp[F_DENSITY_BAND]
+    margin = fp[F_MARGIN]
+    xmin = fp[F_X_MIN]
+    xmax = fp[F_X_MAX]
+    zmin = fp[F_Z_MIN]
+    zmax = fp[F_Z_MAX]
+    gx0 = fp[F_GRID_X0]
+    gz0 = fp[F_GRID_Z0]
+    cs = fp[F_CELL_SIZE]
+    ncx = ip[I_NCX]
+    ncz = ip[I_NCZ]
+    two_dt = 2.0 * dt
+    half_dt2 = 0.5 * dt * dt
+    for a in prange(n):
+        tau_xx[a] = tau_xx_new[a]
+        tau_xz[a] = tau_xz_new[a]
+        tau_zz[a] = tau_zz_new[a]
+        flag[a] = OK
+        un = u[a]
+        wn = w[a]
+        rn = rho[a]
+        if kind[a] == FLUID:
+            if euler:
+                u[a] = un + dt * ax[a]
+                w[a] = wn + dt * az[a]
+                ra = rn + dt * drho[a]
+            else:
+                u[a] = u_m1[a] + two_dt * ax[a]
+                w[a] = w_m1[a] + two_dt * az[a]
+                ra = rho_m1[a] + two_dt * drho[a]
+            dxa = dt * u_xsph[a] + half_dt2 * ax[a]
+            dza = dt * w_xsph[a] + half_dt2 * az[a]
+            x[a] = x[a] + dxa
+            z[a] = z[a] + dza
+            rho[a] = ra
+            xa = x[a]
+            za = z[a]
+            if not (math.isfinite(xa) and math.isfinite(za) and math.isfinite(u[a])
+                    and math.isfinite(w[a]) and math.isfinite(ra)):
+                flag[a] = ERR_NAN
+            elif not (abs(dxa) <= margin and abs(dza) <= margin):
+                flag[a] = ERR_MOVED_TOO_FAR
+            elif xa < xmin or xa > xmax or za < zmin or za > zmax:
+                flag[a] = ERR_LEFT_DOMAIN
+            elif abs(ra / rho_ref - 1.0) > band:
+                flag[a] = ERR_DENSITY
+        else:
+            if euler:
+                ra = rn + dt * drho[a]
+            else:
+                ra = rho_m1[a] + two_dt * drho[a]
+            ra = ra if ra > rho_ref else rho_ref
+            rho[a] = ra
+            if kind[a] == MOVING_BOUNDARY:
+                x[a] = x[a] + dt * un
+                z[a] = z[a] + dt * wn
+            if not math.isfinite(ra):
+                flag[a] = ERR_NAN
+        u_m1[a] = un
+        w_m1[a] = wn
+        rho_m1[a] = rn
+        p_over_rho2[a] = tait_pressure(ra, rho_ref, stiffness_b, gamma) / (ra * ra)
+        cell_id[a] = cell_of(x[a], z[a], gx0, gz0, cs, ncx, ncz)
+
+
+@njit(**JIT_PARALLEL)
+def permute_three(order, a1, a2, a3, t1, t2, t3):
+    """Reorder three more float arrays by ``order`` (the Verlet phi^{n-1})."""
+    n = a1.size
+    for i in prange(n):
+        j = order[i]
+        t1[i] = a1[j]
+        t2[i] = a2[j]
+        t3[i] = a3[j]
+    for i in prange(n):
+        a1[i] = t1[i]
+        a2[i] = t2[i]
+        a3[i] = t3[i]
+
+
 @njit(**JIT)
 def first_flagged(flag):
     for a in range(flag.size):
@@ -584,12 +691,15 @@ def advance(n_steps, t, t_stop, x, z, u, w, rho, kind, body, pid, tau_xx, tau_xz
             x0, z0, u0, w0, rho0_arr, ax, az, drho, u_xsph, w_xsph,
             tau_xx_new, tau_xz_new, tau_zz_new, p_over_rho2, n_neighbours, mu_max,
             visc_total, flag, cell_id, cell_start, order, tmp_i8, tmp_i32, tmp_i64,
-            istatus, fstatus):
+            u_m1, w_m1, rho_m1, istatus, fstatus):
     """Run up to ``n_steps`` steps or until ``t >= t_stop``; return the new time.
 
     Moving boundary particles take the velocity ``body_velocity[body]`` (held for the call).
     Every step: sort by cell, rates at t, dt (Monaghan & Kos 1999), half step, rates at
-    t + dt/2, full step, health scan. The last step is shortened to land exactly on ``t_stop``.
+    t + dt/2, full step, health scan (predictor-corrector, symplectic); or sort, rates at t, dt,
+    :func:`verlet_step`, health scan (Verlet: one force evaluation per step; ``u_m1, w_m1,
+    rho_m1`` carry phi^{n-1}, ``istatus[S_VERLET_COUNT]`` the steps since the last Euler
+    step). The last step is shortened to land exactly on ``t_stop``.
     On a failed health check the loop stops and ``istatus/fstatus`` name step, particle, value.
     Six parallel regions per step (each a barrier: the cost at small N on a loaded machine).
     """
@@ -607,6 +717,8 @@ def advance(n_steps, t, t_stop, x, z, u, w, rho, kind, body, pid, tau_xx, tau_xz
     compute_cells(x, z, fp, ip, cell_id)
     h = fp[F_H]
     cfl = fp[F_CFL]
+    verlet = ip[I_INTEGRATOR] == INTEGRATOR_VERLET
+    verlet_every = ip[I_VERLET_STEPS]
     for step in range(n_steps):
         if t >= t_stop:
             break
@@ -621,6 +733,8 @@ def advance(n_steps, t, t_stop, x, z, u, w, rho, kind, body, pid, tau_xx, tau_xz
             fstatus[S_TIME] = t
             fstatus[S_VALUE] = x[bad]
             return t
+        if verlet:      # the sort scratch (x0 ...) is free again; tau_*_new too (taken over)
+            permute_three(order, u_m1, w_m1, rho_m1, tau_xx_new, tau_xz_new, tau_zz_new)
         c_max, m_max, a_max, v_max, pairs = evaluate_rates(
             x, z, u, w, rho, kind, tau_xx, tau_xz, tau_zz, cell_start, fp, ip,
             ax, az, drho, u_xsph, w_xsph, tau_xx_new, tau_xz_new, tau_zz_new,
@@ -648,18 +762,21 @@ def advance(n_steps, t, t_stop, x, z, u, w, rho, kind, body, pid, tau_xx, tau_xz
         fstatus[S_DT] = dt                # the criterion's dt (before landing on t_stop)
         if t + dt > t_stop:
             dt = t_stop - t
-        first_half_step(dt, x, z, u, w, rho, kind, x0, z0, u0, w0, rho0_arr,
+        if verlet:
+            count = istatus[S_VERLET_COUNT]
+            euler = count == 0 or count >= verlet_every
+            verlet_step(dt, euler, x, z, u, w, rho, kind, u_m1, w_m1, rho_m1,
                         ax, az, drho, u_xsph, w_xsph, tau_xx, tau_xz, tau_zz,
-                        tau_xx_new, tau_xz_new, tau_zz_new, p_over_rho2, fp, flag)
-        c2, m2, a2, v2, pairs = evaluate_rates(
-            x, z, u, w, rho, kind, tau_xx, tau_xz, tau_zz, cell_start, fp, ip,
-            ax, az, drho, u_xsph, w_xsph, tau_xx_new, tau_xz_new, tau_zz_new,
-            p_over_rho2, n_neighbours, mu_max, visc_total)
-        fstatus[S_PAIRS] += pairs
-        second_half_step(dt, x, z, u, w, rho, kind, x0, z0, u0, w0, rho0_arr, ax, az, drho,
-                         u_xsph, w_xsph, tau_xx, tau_xz, tau_zz, tau_xx_new, tau_xz_new,
-                         tau_zz_new, p_over_rho2, cell_id, fp, ip, flag)
-        istatus[S_EVALS_DONE] += 2
+                        tau_xx_new, tau_xz_new, tau_zz_new, p_over_rho2, cell_id, fp, ip, flag)
+            istatus[S_VERLET_COUNT] = 1 if euler else count + 1
+            istatus[S_EVALS_DONE] += 1
+        else:
+            _two_evaluation_step(dt, x, z, u, w, rho, kind, tau_xx, tau_xz, tau_zz,
+                                     fp, ip, x0, z0, u0, w0, rho0_arr, ax, az, drho, u_xsph,
+                                     w_xsph, tau_xx_new, tau_xz_new, tau_zz_new, p_over_rho2,
+                                     n_neighbours, mu_max, visc_total, flag, cell_id,
+                                     cell_start, fstatus)
+            istatus[S_EVALS_DONE] += 2
         t = t + dt
         istatus[S_STEPS_DONE] += 1
         bad = first_flagged(flag)
@@ -679,6 +796,26 @@ def advance(n_steps, t, t_stop, x, z, u, w, rho, kind, body, pid, tau_xx, tau_xz
                 fstatus[S_VALUE] = np.nan
             return t
     return t
+
+
+@njit(**JIT)
+def _two_evaluation_step(dt, x, z, u, w, rho, kind, tau_xx, tau_xz, tau_zz, fp, ip,
+                         x0, z0, u0, w0, rho0_arr, ax, az, drho, u_xsph, w_xsph,
+                         tau_xx_new, tau_xz_new, tau_zz_new, p_over_rho2, n_neighbours,
+                         mu_max, visc_total, flag, cell_id, cell_start, fstatus):
+    """Predictor-corrector or symplectic step from the rates at t (already evaluated):
+    half step, rates at t + dt/2, full step."""
+    first_half_step(dt, x, z, u, w, rho, kind, x0, z0, u0, w0, rho0_arr,
+                    ax, az, drho, u_xsph, w_xsph, tau_xx, tau_xz, tau_zz,
+                    tau_xx_new, tau_xz_new, tau_zz_new, p_over_rho2, fp, flag)
+    c2, m2, a2, v2, pairs = evaluate_rates(
+        x, z, u, w, rho, kind, tau_xx, tau_xz, tau_zz, cell_start, fp, ip,
+        ax, az, drho, u_xsph, w_xsph, tau_xx_new, tau_xz_new, tau_zz_new,
+        p_over_rho2, n_neighbours, mu_max, visc_total)
+    fstatus[S_PAIRS] += pairs
+    second_half_step(dt, x, z, u, w, rho, kind, x0, z0, u0, w0, rho0_arr, ax, az, drho,
+                     u_xsph, w_xsph, tau_xx, tau_xz, tau_zz, tau_xx_new, tau_xz_new,
+                     tau_zz_new, p_over_rho2, cell_id, fp, ip, flag)
 
 
 # =============================================================================================

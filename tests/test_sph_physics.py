@@ -67,3 +67,17 @@ def test_density_diffusion_terms():
     # Fourtakas' form is linearised about rho0: off by ~(1 - 1/gamma) rho0 g depth / B = 2 %
     # at 0.1 m depth
     assert d_h == pytest.approx(exact, rel=0.03)
+
+
+def test_hydrostatic_density_difference_series_equals_power():
+    """The binomial series used for |x| <= 0.02 (speed: no pow per pair) equals the exact
+    rho0 [(1 + x)^(1/gamma) - 1] of Fourtakas et al. (2019) to 3e-8 relative (the x^5 term), on both sides of
+    the switch and for both signs of dz; gamma = 7 (Eq. 10) and a non-default 3."""
+    for gamma in (7.0, 3.0):
+        for c0 in (17.155, 34.3, 5.0):
+            B = tait_stiffness(1000.0, c0, gamma)
+            for dz in (-0.05, -0.028, -0.01, -1e-4, 0.0, 1e-4, 0.01, 0.028, 0.05):
+                x = 1000.0 * 9.81 * dz / B
+                exact = 1000.0 * ((1.0 + x) ** (1.0 / gamma) - 1.0)
+                got = hydrostatic_density_difference(1000.0, B, gamma, 9.81, dz)
+                assert got == pytest.approx(exact, rel=3e-8, abs=1e-12), (gamma, c0, dz)

@@ -20,9 +20,13 @@ from fluid_stage.scenes import load_scene
 SCENES = Path(__file__).resolve().parents[1] / "config" / "scenes"
 
 
-@pytest.fixture(scope="module")
-def hydrostatic(tmp_path_factory):
+@pytest.fixture(scope="module", params=["scene", "verlet"])
+def hydrostatic(tmp_path_factory, request):
+    """The coarse tank as configured, and with the Verlet integrator (one force evaluation per
+    step, DualSPHysics' default) under the same H1/H4 checks."""
     cfg = load_scene(SCENES / "hydrostatic_coarse.yaml")
+    if request.param == "verlet":
+        cfg["solver"]["integrator"] = "verlet"
     out = tmp_path_factory.mktemp("hydro") / "hydrostatic.nc"
     summary = run_scene(cfg, out, threads=1)
     return cfg, read_snapshots(out), summary
@@ -109,9 +113,10 @@ def test_dambreak_martin_moyce(dambreak):
 
 @pytest.mark.parametrize("variant", [
     {"solver": {"integrator": "symplectic"}},
+    {"solver": {"integrator": "verlet"}},
     {"physics": {"kernel": "wendland", "coefh": 1.5, "viscosity": "artificial", "alpha": 0.02,
                  "density_diffusion": "fourtakas"}},
-], ids=["symplectic", "wendland_av_fourtakas"])
+], ids=["symplectic", "verlet", "wendland_av_fourtakas"])
 def test_dambreak_alternatives(tmp_path_factory, variant):
     """The alternative integrator, kernel, viscosity and density diffusion pass the same
     Martin & Moyce checks (B1-B3)."""
