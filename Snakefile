@@ -18,6 +18,7 @@ validate(config, "config/schema/config.schema.yaml")
 
 include: "rules/common.smk"
 include: "rules/stages.smk"
+include: "rules/studies.smk"
 
 rule all:
     input:

@@ -104,7 +104,8 @@ S_VALUE = 1
 S_DT = 2
 S_PAIRS = 3          # neighbour pairs summed over all force evaluations of the call
 S_DT_MIN_SEEN = 4
-N_FSTATUS = 5
+S_DT_PREV = 5        # Verlet: the previous step's dt (kept across calls)
+N_FSTATUS = 6
 
 
 # =============================================================================================
@@ -571,19 +572,22 @@ def second_half_step(dt, x, z, u, w, rho, kind, x0, z0, u0, w0, rho0_arr,
 
 
 @njit(**JIT_PARALLEL)
-def verlet_step(dt, euler, x, z, u, w, rho, kind, u_m1, w_m1, rho_m1,
+def verlet_step(dt, dt_leap, euler, x, z, u, w, rho, kind, u_m1, w_m1, rho_m1,
                 ax, az, drho, u_xsph, w_xsph, tau_xx, tau_xz, tau_zz,
                 tau_xx_new, tau_xz_new, tau_zz_new, p_over_rho2, cell_id, fp, ip, flag):
     """One step of the Verlet scheme (Verlet 1967; Monaghan 1989; DualSPHysics'
     ``StepAlgorithm`` 1): one force evaluation per step, from the rates at t^n,
 
-        v^{n+1} = v^{n-1} + 2 dt a^n,  rho^{n+1} = rho^{n-1} + 2 dt drho^n,
-        r^{n+1} = r^n + dt v_xsph^n + dt^2/2 a^n,
+        v^{n+1} = v^{n-1} + (dt_{n-1} + dt_n) a^n,  rho^{n+1} = rho^{n-1} + (dt_{n-1} + dt_n) drho^n,
+        r^{n+1} = r^n + dt_n v_xsph^n + dt_n^2/2 a^n,
 
     and, when ``euler`` (every ``verlet_steps`` steps and on the first), the first-order
     v^{n+1} = v^n + dt a^n, rho^{n+1} = rho^n + dt drho^n that decouples the odd and even
     sequences of the leapfrog. ``u_m1, w_m1, rho_m1`` hold phi^{n-1} on entry and phi^n on
-    exit. With a variable dt the leapfrog uses dt (as DualSPHysics). Boundaries: density as the
+    exit. ``dt_leap`` = dt_{n-1} + dt_n is the centred difference over unequal steps (2 dt for
+    equal ones, DualSPHysics' form): a step shortened to land on an output time would otherwise
+    kick the next leapfrog step by a whole extra dt a^n (a flume chunk ends every ~10 steps;
+    with 2 dt the standing-wave flume blew up within 0.2 s). Boundaries: density as the
     fluid, clipped at rho0 (no suction); moving boundaries at the prescribed velocity. Takes
     over the SPS stress of this evaluation, updates P/rho^2 and the cell index, sets the
     health flags (as :func:`second_half_step`)."""
@@ -602,7 +606,7 @@ def verlet_step(dt, euler, x, z, u, w, rho, kind, u_m1, w_m1, rho_m1,
     cs = fp[F_CELL_SIZE]
     ncx = ip[I_NCX]
     ncz = ip[I_NCZ]
-    two_dt = 2.0 * dt
+    two_dt = dt_leap
     half_dt2 = 0.5 * dt * dt
     for a in prange(n):
         tau_xx[a] = tau_xx_new[a]
@@ -765,7 +769,9 @@ def advance(n_steps, t, t_stop, x, z, u, w, rho, kind, body, pid, tau_xx, tau_xz
         if verlet:
             count = istatus[S_VERLET_COUNT]
             euler = count == 0 or count >= verlet_every
-            verlet_step(dt, euler, x, z, u, w, rho, kind, u_m1, w_m1, rho_m1,
+            dt_leap = fstatus[S_DT_PREV] + dt
+            fstatus[S_DT_PREV] = dt
+            verlet_step(dt, dt_leap, euler, x, z, u, w, rho, kind, u_m1, w_m1, rho_m1,
                         ax, az, drho, u_xsph, w_xsph, tau_xx, tau_xz, tau_zz,
                         tau_xx_new, tau_xz_new, tau_zz_new, p_over_rho2, cell_id, fp, ip, flag)
             istatus[S_VERLET_COUNT] = 1 if euler else count + 1

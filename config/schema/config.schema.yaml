@@ -104,3 +104,19 @@ properties:
     exclusiveMinimum: 0
     default: null
     description: "particle spacing [m] of a Martin & Moyce dam break run as a demo of the fluid core (the validation scene, front vs the experiment: JSON + figure); null for none"
+  studies:
+    type: object
+    default: {}
+    description: >
+      Issue-6 studies (config/studies.yaml; target `studies`): `threads` per SPH point,
+      `sph.tradeoff.<standing_wave|dambreak>` (case, periods, spinup, frames_per_period,
+      base {dotted flume/scene key: value}, knobs {dotted key: [values]}), `sph.stability`
+      (case, periods, spinup, base, axes {dotted key: [values]}, extra {label: settings}),
+      `dem.enabled`. Point definitions: benchmarks/study_sph.py.
+    properties:
+      threads: {type: integer, minimum: 1, default: 1}
+      sph: {type: object}
+      dem:
+        type: object
+        properties:
+          enabled: {type: boolean, default: false}

@@ -1,0 +1,90 @@
+"""Issue 6, fluid half: the study points, their guards and the charts (benchmarks.study_sph).
+
+* every point of config/studies.yaml expands to a unique name and a flume plan / scene that the
+  stage's own validation accepts (a bad study config fails here, not after hours of runs);
+* edge cases of the stability map: a dam break pushed past its time-step limit (CFL 0.9-0.99,
+  no artificial viscosity, no XSPH) must be stopped by the solver's own health guard with a
+  diagnostic naming step, particle and value (issue 6 item 3); the same scene at CFL 0.2 with
+  the paper's viscosity runs to the end and scores within the B1 band (REFERENCE §5: front
+  within 0.15 of Martin & Moyce after the allowed start shift) at 10 particles across;
+* the collected CSV marks the Pareto front and the figures are written.
+"""
+import json
+import math
+from pathlib import Path
+
+import pytest
+import yaml
+
+from benchmarks import study_sph as S
+from benchmarks import tradeoff as TR
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_points_of_the_studies_config_expand_and_validate():
+    from fluid_stage import flume as F
+    from fluid_stage.scenes import load_scene, validate_scene
+    cfg = yaml.safe_load((ROOT / "config" / "studies.yaml").read_text())["studies"]
+    pts = S.expand_points(cfg)
+    assert len(pts) == len(set(pts))
+    sw = {n: p for n, p in pts.items() if p["study"] == "standing_wave"}
+    # one knob at a time: the base appears once and stands for every knob's base value
+    assert sum(1 for n in sw if n.endswith("__base")) == 1
+    assert len(sw["standing_wave__base"]["knobs"]) == len(
+        cfg["sph"]["tradeoff"]["standing_wave"]["knobs"])
+    dps = sorted(p["set"]["dp"] for p in sw.values())
+    H = 0.075                                        # Xie test 2 (config/cases.yaml)
+    assert H / max(dps) <= 3.01 and H / min(dps) >= 10 - 1e-9     # H/dp from ~3 to >= 10
+    st = [p for p in pts.values() if p["study"] == "stability"]
+    assert len(st) == 4 * 2 * 2 * 2 + 1 and all(p["periods"] >= 10 for p in st)
+    for p in pts.values():
+        if p["study"] == "dambreak":
+            c = load_scene(ROOT / "config" / "scenes" / "dambreak_validation.yaml")
+            validate_scene(S._merge(c, S.nested(p["set"])))
+        else:
+            over = S._merge(S.nested(p["set"]), {"run": {"spinup_periods": p["spinup"],
+                                                          "stored_periods": p["periods"] - p["spinup"],
+                                                          "frames_per_period": p["frames_per_period"]}})
+            plan = F.plan_from_args(str(F.DEFAULT_CONFIG_PATH), p["case"], over)
+            assert plan.t_end == pytest.approx(p["periods"] * plan.T, rel=1e-6)
+
+
+@pytest.mark.parametrize("cfl", [0.9, 0.99])
+def test_unstable_edge_cases_are_stopped_by_the_guards(cfl):
+    row = S.run_point({"study": "dambreak", "particles_across": 10,
+                       "set": {"solver.cfl": cfl, "physics.viscosity": "artificial",
+                               "physics.alpha": 0.0, "physics.xsph_eps": 0.0}})
+    assert row["status"] == "unstable" and row["stable"] is False
+    assert row["guard"].startswith("HealthError")
+    assert "health check failed" in row["diagnostic"] and "particle" in row["diagnostic"]
+    assert 0 < row["t_fail"] < 0.2142 and math.isnan(row["error"])
+
+
+def test_stable_point_scores_against_martin_moyce(tmp_path):
+    row = S.run_point({"study": "dambreak", "particles_across": 10, "knob": "particles_across",
+                       "value": 10, "set": {"solver.cfl": 0.2}})
+    assert row["status"] == "ok" and row["cpu_s"] > 0 and row["wall_s"] > 0
+    assert row["err_front_shifted"] <= 0.15, row          # REFERENCE B1 (with the shift)
+    assert row["error"] >= row["err_front_shifted"] and row["ritter_bound_respected"]
+    # collect: CSV with the Pareto front, the chart
+    rows_dir = tmp_path / "rows"
+    rows_dir.mkdir()
+    slow = dict(row, name="slow", value="slow", cpu_s=row["cpu_s"] * 10, error=row["error"] / 2)
+    worse = dict(row, name="worse", value="worse", cpu_s=row["cpu_s"] * 20, error=row["error"])
+    for r in (row, slow, worse):
+        r = dict(r, knobs=[["particles_across", r["value"]]])
+        (rows_dir / f"{r['name'] or 'fast'}.json").write_text(json.dumps(r, default=float))
+    out = S.collect(rows_dir, tmp_path / "out")
+    csv_rows = TR.read_csv(tmp_path / "out" / "sph_tradeoff.csv")
+    front = {r["value"]: r["pareto"] for r in csv_rows}
+    assert front == {"10": "True", "slow": "True", "worse": "False"}
+    assert (tmp_path / "out" / "sph_tradeoff_dambreak.png").stat().st_size > 1000
+    assert out["rows"] == 3
+
+
+def test_pareto_front():
+    # lower cost and lower error are better; NaN (failed) never on the front
+    cost = [1, 2, 3, 4, 0.5]
+    err = [0.5, 0.2, 0.3, 0.1, math.nan]
+    assert TR.pareto_front(cost, err) == [0, 1, 3]
