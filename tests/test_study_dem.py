@@ -1,0 +1,91 @@
+"""Issue 6, DEM half: the quick stability map and speed-accuracy study (benchmarks.study_dem).
+
+Item 3: every unstable run of a sample of edge cases was stopped by the solver's own guards with
+a diagnostic; a known-stable point is stable; the paper's exact set on the packed patch is
+unstable and caught. Item 1: the speed-accuracy rows have the shared columns and finite, small
+errors at the default setting.
+"""
+import math
+
+import pytest
+
+from benchmarks import study_dem, tradeoff
+
+
+@pytest.fixture(scope="module")
+def quick(tmp_path_factory):
+    out = tmp_path_factory.mktemp("study_dem")
+    assert study_dem.main(["--what", "all", "--quick", "--out", str(out), "--threads", "1"]) == 0
+    return out
+
+
+def _is_true(v):
+    return str(v).lower() in ("true", "1")
+
+
+def test_stability_map_every_unstable_run_stopped_by_a_guard(quick):
+    rows = tradeoff.read_csv(quick / "dem_stability.csv")
+    assert (quick / "dem_stability.png").stat().st_size > 0
+    for key in ("case", "dt_over_dtc", "damping_ratio_normal", "tangential_damping", "stable",
+                "t_fail", "diagnostic", "guard", "config_guard", "stopped_by"):
+        assert key in rows[0], key
+    unstable = [r for r in rows if not _is_true(r["stable"])]
+    assert len(unstable) >= 5                  # the sample holds edge cases, not only safe points
+    for r in unstable:
+        where = (r["case"], r["dt_over_dtc"], r["damping_ratio_normal"], r["tangential_damping"])
+        if r["guard"] == "HealthError":
+            # a runtime guard fired: its message names the step, the time and the cause
+            assert r["diagnostic"].startswith("DEM health guard at step"), where
+            assert math.isfinite(float(r["t_fail"])) and int(r["step"]) < int(r["n_steps"])
+            assert r["stopped_by"] == "HealthError"
+        else:
+            # no runtime guard within the run: only allowed where config.validate refuses the
+            # set up front (Δt above the one-contact limit), with its own one-line diagnostic
+            assert r["guard"] == "none" and r["stopped_by"] == "config.validate", where
+            assert "above the stability limit" in r["config_guard"], where
+    # every unstable run that the configuration accepts was caught at run time
+    accepted = [r for r in unstable if not r["config_guard"]]
+    assert accepted and all(r["guard"] == "HealthError" for r in accepted)
+
+
+def test_default_set_stable_and_paper_exact_set_caught(quick):
+    rows = tradeoff.read_csv(quick / "dem_stability.csv")
+    default = [r for r in rows if r["label"] == "default set"]
+    assert {r["case"] for r in default} == {"packed_patch", "wall_impact"}
+    for r in default:                          # ζ_n = 0.3, ζ_s = 0, Δt/Δt_c = 0.05 (4.5e-6 s)
+        assert float(r["dt_over_dtc"]) == pytest.approx(0.05)
+        assert _is_true(r["stable"]) and int(r["step"]) == int(r["n_steps"])
+        assert float(r["energy_growth"]) <= 1.0 + 1e-6
+    paper = [r for r in rows if r["label"] == "paper exact set" and r["case"] == "packed_patch"]
+    assert len(paper) == 1
+    p = paper[0]
+    # c_n = 2 sqrt(m k_n): ζ = sqrt(2) for a grain pair; Δt = 4.5e-6 s = Δt_c/20
+    assert float(p["damping_ratio_normal"]) == pytest.approx(math.sqrt(2), rel=1e-3)
+    assert float(p["dt"]) == pytest.approx(4.5e-6, rel=1e-9)
+    assert not _is_true(p["stable"]) and p["guard"] == "HealthError"
+    assert "damping='paper'" in p["diagnostic"]
+    assert p["config_guard"] == ""             # the configuration accepts it: only the guard stops it
+
+
+def test_quick_tradeoff_columns_and_default_errors(quick):
+    rows = tradeoff.read_csv(quick / "dem_tradeoff.csv")
+    assert len(rows) == 2
+    for key in ("study", "knob", "value", "wall_s", "cpu_s", "error", "status", "pareto"):
+        assert key in rows[0], key
+    by = {r["study"]: r for r in rows}
+    for r in rows:
+        assert r["status"] == "ok"
+        assert float(r["cpu_s"]) > 0 and float(r["wall_s"]) > 0
+        assert math.isfinite(float(r["error"]))
+        assert float(r["dt"]) == pytest.approx(4.5e-6)          # the default (paper's) Δt
+    # REFERENCE §6 F1: w_s = 0.4571 m/s within 1 % (tests/test_dem_fluid.py uses the same)
+    assert float(by["settling"]["error"]) < 0.01
+    assert float(by["settling"]["t99"]) == pytest.approx(0.24, rel=0.05)     # F3, ±5 %
+    # Restitution against E1 e = exp(-πζ/√(1-ζ²)), ζ = 0.3: worst of 8 contact phases. The
+    # error is first order in Δt/t_c; at the default Δt a pair contact lasts t_c = 10.5 steps
+    # and the phase error is about ω₀Δt/2 = 0.157 (measured 0.151, mean 0.093); E1's 1 % needs
+    # Δt ≲ t_c/50 (tests/test_dem_contact.py, one phase). Bound: ω₀Δt/2 + 25 %.
+    rest = by["restitution"]
+    assert float(rest["e_ref"]) == pytest.approx(0.3723, rel=1e-3)
+    assert float(rest["error"]) < 0.2
+    assert float(rest["error_mean"]) < 0.12
