@@ -244,10 +244,20 @@ def stability_run(case, dt_over_dtc, damping="ratio", zeta_n=0.3, zeta_t=0.0,
                dt_c=dt_c, dt_limit_over_dtc=limit / dt_c, dt_over_limit=dt / limit,
                dt_limit_mode=which,
                config_guard=config_guard, n_steps=n_steps)
-    s = _stability_system(case, cp, cfg, dt, threads)
+    w0, c0 = time.perf_counter(), time.process_time()
+    try:
+        # DemSystem refuses a dt above the single-contact limit (a guard before step 1)
+        s = _stability_system(case, cp, cfg, dt, threads)
+    except HealthError as e:
+        row.update(stable=False, t_fail=0.0, step=0, diagnostic=str(e),
+                   guard=type(e).__name__, stopped_by="HealthError (before step 1)",
+                   max_overlap_D=0.0, wall_s=time.perf_counter() - w0,
+                   cpu_s=time.process_time() - c0)
+        log.info("stability %s dt/dt_c=%g %s zeta_n=%.3g tang=%s: refused before step 1",
+                 case, dt_over_dtc, damping, zeta_gg, tang)
+        return row
     chunk = max(1, n_steps // STAB_SAMPLES)
     energy = []
-    w0, c0 = time.perf_counter(), time.process_time()
     try:
         if case == "wall_impact":
             row.update(_first_bounce(s, cp, n_steps))
@@ -341,10 +351,10 @@ def restitution_point(kn, dt, damping="ratio", zeta_n=0.3, threads=1, v0=0.2, ph
     status = "ok"
     for k in range(phases):
         gap = 2 * v0 * dt * (5 + k / phases)        # touches k/phases into the 6th step
-        s = DemSystem([0.0, D + gap], [0.0, 0.0], D, [0, 0], RHO_S, cp, Domain(-1, 1, -1), dt,
-                      gravity=0.0, threads=threads)
-        s.set_velocity(vx=[v0, -v0])
-        try:
+        try:        # DemSystem refuses a dt above the one-contact limit (HealthError)
+            s = DemSystem([0.0, D + gap], [0.0, 0.0], D, [0, 0], RHO_S, cp, Domain(-1, 1, -1),
+                          dt, gravity=0.0, threads=threads)
+            s.set_velocity(vx=[v0, -v0])
             _, w, c = _timed(lambda: s.advance(n))
         except HealthError as e:
             status = str(e)
@@ -369,9 +379,13 @@ def settling_point(dt, threads=1, t_end=0.5):
     cfg, cp, guard = contact_config(paper_stiffness(), dt)
     fl = FluidParams(on=True, submerged=True, c_added_mass=0.5, lift_model="none",
                      drag_law="paper", exposure="none")
-    s = DemSystem([0.0], [0.0], D, [0], RHO_S, cp, Domain(-1, 1, -10), dt, gravity=9.81,
-                  fluid=fl, threads=threads)
     w_ref = settling_velocity(D, RHO_S)
+    try:            # DemSystem refuses a dt above the one-contact limit (HealthError)
+        s = DemSystem([0.0], [0.0], D, [0], RHO_S, cp, Domain(-1, 1, -10), dt, gravity=9.81,
+                      fluid=fl, threads=threads)
+    except HealthError as e:
+        return dict(dt=dt, w_ref=w_ref, w_end=math.nan, t99=math.nan,
+                    error=math.nan, status=str(e), wall_s=0.0, cpu_s=0.0)
     chunk = max(1, int(round(0.002 / dt)))
     n_total = int(round(t_end / dt))
     ts, ws = [], []

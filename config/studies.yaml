@@ -48,6 +48,24 @@ studies:
         physics.density_diffusion: [none, fourtakas]
         physics.viscosity: [laminar_sps, artificial]
       extra:
+        # Verlet's leapfrog has half the stability interval of the two-evaluation schemes
+        # (omega dt < 1 against < 2): the symplectic scheme at the CFLs where Verlet fails
+        symplectic_cfl0.4_ddt: {solver.integrator: symplectic, solver.cfl: 0.4,
+                                physics.coefsound: 10, physics.density_diffusion: fourtakas,
+                                physics.viscosity: laminar_sps}
+        symplectic_cfl0.6_ddt: {solver.integrator: symplectic, solver.cfl: 0.6,
+                                physics.coefsound: 10, physics.density_diffusion: fourtakas,
+                                physics.viscosity: laminar_sps}
+        symplectic_cfl0.8_ddt: {solver.integrator: symplectic, solver.cfl: 0.8,
+                                physics.coefsound: 10, physics.density_diffusion: fourtakas,
+                                physics.viscosity: laminar_sps}
+        symplectic_cfl0.4_noddt: {solver.integrator: symplectic, solver.cfl: 0.4,
+                                  physics.coefsound: 10, physics.density_diffusion: none,
+                                  physics.viscosity: laminar_sps}
+        verlet_cfl0.25_ddt: {solver.cfl: 0.25, physics.coefsound: 10,
+                             physics.density_diffusion: fourtakas, physics.viscosity: laminar_sps}
+        verlet_cfl0.3_ddt: {solver.cfl: 0.3, physics.coefsound: 10,
+                            physics.density_diffusion: fourtakas, physics.viscosity: laminar_sps}
         # the paper's set: cubic kernel, predictor-corrector, XSPH 0.5, Laminar+SPS, no diffusion
         paper_set: {physics.kernel: cubic, physics.coefh: 1.3, physics.xsph_eps: 0.5,
                     physics.viscosity: laminar_sps, physics.density_diffusion: none,

@@ -113,7 +113,7 @@ FLUME_SCHEMA = {
                 "cfl": {"type": "number", "exclusiveMinimum": 0, "exclusiveMaximum": 1,
                         "default": 0.2},
                 "integrator": {"enum": ["predictor_corrector", "symplectic", "verlet"],
-                               "default": "symplectic",
+                               "default": "verlet",
                                "description": "predictor_corrector (the paper, Monaghan 1995), "
                                               "symplectic (2 force evaluations per step) or "
                                               "verlet (1 per step, DualSPHysics' default)"},

@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import kernels
-from .contact import grain_inertia, grain_mass, grain_volume
+from .contact import contact_step_limit, grain_inertia, grain_mass, grain_volume
 
 MAX_NEIGHBOURS = 10
 LIFT_CODE = {"none": 0, "paper": 1, "vorticity": 2}
@@ -113,6 +113,7 @@ class DemSystem:
         self.contact = contact
         self.domain = domain
         self.dt = float(dt)
+        self._check_step_limit()
         self.gravity = gravity
         self.density = density
         dmax = float(d.max())
@@ -170,6 +171,28 @@ class DemSystem:
         zero = np.zeros((2, 2))
         self._still = (zero, zero, zero, zero, np.array([-1e9, 2e9, -1e9, 2e9]))
         self.rebuild()
+
+    def _check_step_limit(self):
+        """Refuse a dt above the single-contact stability limit of the lightest free grain
+        (:func:`contact.contact_step_limit`): there the leapfrog amplifies every contact
+        oscillation, and a lone bouncing grain gains energy at each bounce without ever
+        tripping the speed or overlap guards (benchmarks/study_dem.py map, wall-impact rows).
+        The config check does the same for runs from a config; this covers every other way
+        of building the system."""
+        free = self.free != 0
+        if not np.any(free):
+            return
+        i = int(np.flatnonzero(free)[np.argmin(self.mass[free])])
+        c = self.contact
+        limit, which = contact_step_limit(float(self.mass[i]), float(self.inertia[i]),
+                                          float(self.radius[i]), c.kn, c.ks, c.cn_gg, c.cs_gg,
+                                          c.cn_gw, c.cs_gw)
+        if self.dt > limit * (1.0 + 1e-12):
+            raise HealthError(
+                f"DEM health check failed before step 1: dt = {self.dt:.4g} s is above the "
+                f"stability limit {limit:.4g} s of the {which} contact (k_n = {c.kn:.4g} N/m, "
+                f"lightest grain {self.mass[i]:.4g} kg, particle {i}); allowed: dt <= "
+                f"{limit:.4g} s")
 
     # ------------------------------------------------------------------ neighbour table
     def rebuild(self, surface=True):

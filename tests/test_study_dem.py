@@ -33,19 +33,24 @@ def test_stability_map_every_unstable_run_stopped_by_a_guard(quick):
     assert len(unstable) >= 5                  # the sample holds edge cases, not only safe points
     for r in unstable:
         where = (r["case"], r["dt_over_dtc"], r["damping_ratio_normal"], r["tangential_damping"])
-        if r["guard"] == "HealthError":
+        # every unstable run was stopped by a guard of the solver itself, with its diagnostic
+        assert r["guard"] == "HealthError", where
+        if int(r["step"]) == 0:
+            # refused before step 1: dt above the one-contact limit (DemSystem's own check,
+            # the same limit config.validate applies to runs from a config)
+            assert r["diagnostic"].startswith("DEM health check failed before step 1"), where
+            assert "above the stability limit" in r["diagnostic"], where
+            assert "above the stability limit" in r["config_guard"], where
+            assert r["stopped_by"] == "HealthError (before step 1)"
+        else:
             # a runtime guard fired: its message names the step, the time and the cause
             assert r["diagnostic"].startswith("DEM health guard at step"), where
             assert math.isfinite(float(r["t_fail"])) and int(r["step"]) < int(r["n_steps"])
             assert r["stopped_by"] == "HealthError"
-        else:
-            # no runtime guard within the run: only allowed where config.validate refuses the
-            # set up front (Δt above the one-contact limit), with its own one-line diagnostic
-            assert r["guard"] == "none" and r["stopped_by"] == "config.validate", where
-            assert "above the stability limit" in r["config_guard"], where
-    # every unstable run that the configuration accepts was caught at run time
+    # the unstable runs that the configuration accepts (packed bed below the one-contact
+    # limit) were caught at run time
     accepted = [r for r in unstable if not r["config_guard"]]
-    assert accepted and all(r["guard"] == "HealthError" for r in accepted)
+    assert accepted and all(int(r["step"]) > 0 for r in accepted)
 
 
 def test_default_set_stable_and_paper_exact_set_caught(quick):

@@ -37,7 +37,7 @@ def test_points_of_the_studies_config_expand_and_validate():
     H = 0.075                                        # Xie test 2 (config/cases.yaml)
     assert H / max(dps) <= 3.01 and H / min(dps) >= 10 - 1e-9     # H/dp from ~3 to >= 10
     st = [p for p in pts.values() if p["study"] == "stability"]
-    assert len(st) == 4 * 2 * 2 * 2 + 1 and all(p["periods"] >= 10 for p in st)
+    assert len(st) == 4 * 2 * 2 * 2 + 7 and all(p["periods"] >= 10 for p in st)
     for p in pts.values():
         if p["study"] == "dambreak":
             c = load_scene(ROOT / "config" / "scenes" / "dambreak_validation.yaml")

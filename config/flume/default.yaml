@@ -14,7 +14,8 @@ flume:
     delta: 0.1
   solver:
     cfl: 0.2
-    integrator: symplectic
+    integrator: verlet      # one force evaluation per step (DualSPHysics' default); xie1 dp 0.01:
+                            # W3-W6 all pass (K_r 0.922; symplectic 0.899), half the cost
   wavemaker:
     order: 1                # 2 adds the Madsen (1971) second-order paddle correction
     ramp: cosine
