@@ -2,7 +2,7 @@
 import importlib
 import sys
 
-NAMES = ("sph", "dem", "flume", "study_sph", "study_dem")
+NAMES = ("sph", "dem", "flume", "study_sph", "study_dem", "study_shortcuts")
 
 
 def main(argv=None):
