@@ -13,6 +13,9 @@ fluid:
   source: wcsph
   wcsph:
     dp: 0.01
+    # explicit: Snakemake merges this file over config/config.yaml key by key, whose coarse
+    # default run (3 + 1 periods) would otherwise survive (= config/flume/default.yaml)
+    run: {spinup_periods: 8, stored_periods: 7, frames_per_period: 50}
 sediment:
   config:
     grain: {diameter: 0.004, density: 2650.0, shape: sphere}

@@ -8,7 +8,7 @@ fluid:
   source: wcsph
   wcsph:
     dp: 0.01
-    run: {spinup_periods: 4, stored_periods: 3}   # the shortcut: 7 fluid periods, not 15
+    run: {spinup_periods: 4, stored_periods: 3, frames_per_period: 50}   # the shortcut: 7 periods, not 15
 sediment:
   config:
     grain: {diameter: 0.004, density: 2650.0, shape: sphere}
