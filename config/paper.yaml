@@ -7,7 +7,7 @@ fluid:
   source: wcsph
   wcsph:
     dp: 0.01
-    run: {spinup_periods: 5, stored_periods: 5, frames_per_period: 50}
+    run: {spinup_periods: 8, stored_periods: 7, frames_per_period: 50}   # = config/flume/default.yaml
 sediment:
   config:
     grain: {diameter: 0.004, density: 2650.0, shape: sphere}
