@@ -64,9 +64,14 @@ def compare(label, ref_dir, run_dir, ref_bench=None, run_bench=None) -> dict:
                deepest_x_over_L_shortcut=ms["bed"].get("deepest_scour_x_over_L"),
                deposition_x_over_L_full=mr["bed"].get("deposition_x_over_L"),
                deposition_x_over_L_shortcut=ms["bed"].get("deposition_x_over_L"))
-    xr, fr = _profile(ref_dir)
-    xs, fs = _profile(run_dir)
-    lo, hi = max(xr.min(), xs.min()), min(xr.max(), xs.max())
+    if not ((Path(ref_dir) / "bed_profile.csv").exists()
+            and (Path(run_dir) / "bed_profile.csv").exists()):
+        xr = fr = xs = fs = np.zeros(0)       # no profiles kept (older results): Zs,m only
+    else:
+        xr, fr = _profile(ref_dir)
+        xs, fs = _profile(run_dir)
+    lo = max(xr.min(), xs.min()) if xr.size and xs.size else 0.0
+    hi = min(xr.max(), xs.max()) if xr.size and xs.size else -1.0
     sel = (xr >= lo) & (xr <= hi) & np.isfinite(fr)
     if sel.sum() >= 3 and zr:
         fs_i = np.interp(xr[sel], xs[np.isfinite(fs)], fs[np.isfinite(fs)])

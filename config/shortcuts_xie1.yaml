@@ -32,6 +32,9 @@ sediment:
     cycle_0p5L: {}                                            # the shortcuts (= fast config)
     series_0p5L: {fluid.source: series}                       # full: the stored time series
     cycle_0p75L_4cm: {bed.x1: 1.2838, bed.thickness: 0.04}    # full: the paper.yaml bed
+    cycle_0p75L: {bed.x1: 1.2838}                             # extent alone (2.4 cm deep)
+    cycle_0p5L_seed2: {bed.seed: 2}                           # noise floor: another bed
+    cycle_0p5L_velocity_seed2: {bed.seed: 2, fluid.shields_scaling: velocity}
     cycle_0p5L_velocity: {fluid.shields_scaling: velocity}
     series_0p5L_velocity: {fluid.source: series, fluid.shields_scaling: velocity}
     cycle_0p75L_4cm_velocity: {bed.x1: 1.2838, bed.thickness: 0.04,
