@@ -13,6 +13,7 @@ fluid:
   source: wcsph
   wcsph:
     dp: 0.01
+    solver: {integrator: verlet, cfl: 0.2}   # as the documented runs (the flume default then)
     # explicit: Snakemake merges this file over config/config.yaml key by key, whose coarse
     # default run (3 + 1 periods) would otherwise survive (= config/flume/default.yaml)
     run: {spinup_periods: 8, stored_periods: 7, frames_per_period: 50}

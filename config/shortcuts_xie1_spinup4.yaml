@@ -8,6 +8,7 @@ fluid:
   source: wcsph
   wcsph:
     dp: 0.01
+    solver: {integrator: verlet, cfl: 0.2}   # as the documented runs (the flume default then)
     run: {spinup_periods: 4, stored_periods: 3, frames_per_period: 50}   # the shortcut: 7 periods, not 15
 sediment:
   config:

@@ -111,9 +111,11 @@ FLUME_SCHEMA = {
             "type": "object", "additionalProperties": False, "default": {},
             "properties": {
                 "cfl": {"type": "number", "exclusiveMinimum": 0, "exclusiveMaximum": 1,
-                        "default": 0.2},
+                        "default": 0.4,
+                        "description": "0.4 with symplectic (stable to 0.8 at dp 0.02 with "
+                                       "Fourtakas diffusion); Verlet is stable only to 0.2"},
                 "integrator": {"enum": ["predictor_corrector", "symplectic", "verlet"],
-                               "default": "verlet",
+                               "default": "symplectic",
                                "description": "predictor_corrector (the paper, Monaghan 1995), "
                                               "symplectic (2 force evaluations per step) or "
                                               "verlet (1 per step, DualSPHysics' default)"},

@@ -13,9 +13,9 @@ flume:
     density_diffusion: fourtakas   # Fourtakas et al. 2019 delta-SPH (DualSPHysics DDT 2)
     delta: 0.1
   solver:
-    cfl: 0.2
-    integrator: verlet      # one force evaluation per step (DualSPHysics' default); xie1 dp 0.01:
-                            # W3-W6 all pass (K_r 0.922; symplectic 0.899), half the cost
+    cfl: 0.4                # symplectic + Fourtakas: stable to CFL 0.8 at dp 0.02 (docs/studies.md)
+    integrator: symplectic  # xie1 dp 0.01: W3-W6 pass (K_r 0.924), the cost of Verlet at CFL 0.2;
+                            # Verlet (one evaluation per step) is stable only to CFL 0.2
   wavemaker:
     order: 1                # 2 adds the Madsen (1971) second-order paddle correction
     ramp: cosine
