@@ -491,6 +491,20 @@ def first_half_step(dt, x, z, u, w, rho, kind, x0, z0, u0, w0, rho0_arr,
         p_over_rho2[a] = tait_pressure(r, rho_ref, stiffness_b, gamma) / (r * r)
 
 
+@njit(**JIT)
+def fluid_health(xa, za, ua, wa, ra, xmin, xmax, zmin, zmax, rho_ref, band):
+    """Health code of a fluid particle after a step: NaN/inf, outside the domain box, density
+    outside rho0 (1 +- band), in that order (OK = 0)."""
+    if not (math.isfinite(xa) and math.isfinite(za) and math.isfinite(ua)
+            and math.isfinite(wa) and math.isfinite(ra)):
+        return ERR_NAN
+    if xa < xmin or xa > xmax or za < zmin or za > zmax:
+        return ERR_LEFT_DOMAIN
+    if abs(ra / rho_ref - 1.0) > band:
+        return ERR_DENSITY
+    return OK
+
+
 @njit(**JIT_PARALLEL)
 def second_half_step(dt, x, z, u, w, rho, kind, x0, z0, u0, w0, rho0_arr,
                      ax, az, drho, u_xsph, w_xsph, tau_xx, tau_xz, tau_zz,
@@ -545,15 +559,9 @@ def second_half_step(dt, x, z, u, w, rho, kind, x0, z0, u0, w0, rho0_arr,
             rho[a] = ra
             xa = x[a]
             za = z[a]
-            if flag[a] != OK:
-                pass
-            elif not (math.isfinite(xa) and math.isfinite(za) and math.isfinite(u[a])
-                      and math.isfinite(w[a]) and math.isfinite(ra)):
-                flag[a] = ERR_NAN
-            elif xa < xmin or xa > xmax or za < zmin or za > zmax:
-                flag[a] = ERR_LEFT_DOMAIN
-            elif abs(ra / rho_ref - 1.0) > band:
-                flag[a] = ERR_DENSITY
+            if flag[a] == OK:
+                flag[a] = fluid_health(xa, za, u[a], w[a], ra, xmin, xmax, zmin, zmax,
+                                       rho_ref, band)
         else:
             if symplectic:
                 e = -dt * drho[a] / rho[a]
@@ -632,15 +640,11 @@ def verlet_step(dt, dt_leap, euler, x, z, u, w, rho, kind, u_m1, w_m1, rho_m1,
             rho[a] = ra
             xa = x[a]
             za = z[a]
-            if not (math.isfinite(xa) and math.isfinite(za) and math.isfinite(u[a])
-                    and math.isfinite(w[a]) and math.isfinite(ra)):
-                flag[a] = ERR_NAN
-            elif not (abs(dxa) <= margin and abs(dza) <= margin):
+            code = fluid_health(xa, za, u[a], w[a], ra, xmin, xmax, zmin, zmax, rho_ref, band)
+            if code == ERR_NAN or (abs(dxa) <= margin and abs(dza) <= margin):
+                flag[a] = code
+            else:
                 flag[a] = ERR_MOVED_TOO_FAR
-            elif xa < xmin or xa > xmax or za < zmin or za > zmax:
-                flag[a] = ERR_LEFT_DOMAIN
-            elif abs(ra / rho_ref - 1.0) > band:
-                flag[a] = ERR_DENSITY
         else:
             if euler:
                 ra = rn + dt * drho[a]
