@@ -163,8 +163,8 @@ def _timed(fn):
 # stability map
 # ---------------------------------------------------------------------------------------------
 def hex_patch(nx=12, ny=8):
-    """The packed patch of tests/test_dem_contact.py: hexagonal rows touching at zero overlap,
-    bottom row fixed."""
+    """A packed patch of 4 mm grains (also used by tests/test_dem_contact.py): hexagonal rows
+    touching at zero overlap, bottom row fixed."""
     xs, zs, fx = [], [], []
     for r in range(ny):
         for c in range(nx):

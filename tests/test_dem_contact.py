@@ -7,6 +7,7 @@ import math
 import numpy as np
 import pytest
 
+from benchmarks.study_dem import hex_patch
 from sediment_stage import config
 from sediment_stage.bed import make_system
 from sediment_stage.contact import (contact_time_linear, damping_coefficient, grain_mass,
@@ -104,20 +105,10 @@ def test_grazing_frictional_wall_impact_never_gains_energy():
                 assert s.kinetic_energy() <= e0 * (1 + 1e-12), (zeta, angle_deg, spin)
 
 
-def _hex_patch(nx=12, ny=8):
-    xs, zs, fx = [], [], []
-    for r in range(ny):
-        for c in range(nx):
-            xs.append((c + 0.5 * (r % 2) + 0.25) * D)
-            zs.append(r * D * math.sqrt(3) / 2)
-            fx.append(1 if r == 0 else 0)
-    return np.array(xs), np.array(zs), np.array(fx, np.int8)
-
-
 def _patch_system(damping, threads=1):
     cfg = config.validate({"contact": {"damping": damping},
                            "bed": {"x0": 0.0, "x1": 12 * D, "far_end": "periodic"}})
-    x, z, f = _hex_patch()
+    x, z, f = hex_patch()          # 12 x 8 hexagonal rows of D = 4 mm, bottom row fixed
     return make_system(cfg, x, z, f, -D / 2 - 1e-9, threads=threads)
 
 
