@@ -94,6 +94,23 @@ SCHEMA = {
             "case": {"type": "object", "default": {}, "properties": {
                 "T": POS, "H": POS, "h": POS}},
         }},
+        "freeze": {"type": "object", "additionalProperties": False, "default": {}, "properties": {
+            "enabled": {"type": "boolean", "default": False,
+                        "description": "freeze shortcut: grains buried deeper than `depth` below "
+                                       "the local bed surface and at rest are not integrated "
+                                       "(engine.DemSystem.update_frozen); off = every grain moves"},
+            "depth": {**POS, "default": 4.0,
+                      "description": "[D] grain top below the local surface to freeze"},
+            "thaw_depth": {**NONNEG, "default": 3.0,
+                           "description": "[D] a frozen grain thaws when its top comes this "
+                                          "close to the local surface (< depth)"},
+            "speed": {**POS, "default": 0.002,
+                      "description": "[m/s] |v| + |omega| r below which a grain is at rest "
+                                     "(at two consecutive checks)"},
+            "interval": {**POS, "default": 0.1,
+                         "description": "[s] simulated time between freeze/thaw checks "
+                                        "(rounded to whole diagnostic intervals)"},
+        }},
         "output": {"type": "object", "additionalProperties": False, "default": {}, "properties": {
             "snapshot_interval": {**POS, "default": 0.05},
             "diag_interval": {**POS, "default": 0.01},
@@ -146,6 +163,11 @@ def validate(cfg: dict) -> dict:
     b = cfg["bed"]
     if b["x1"] <= b["x0"]:
         raise ConfigError(f"config key bed.x1 = {b['x1']} must exceed bed.x0 = {b['x0']}")
+    fz = cfg["freeze"]
+    if fz["thaw_depth"] >= fz["depth"]:
+        raise ConfigError(f"config key freeze.thaw_depth = {fz['thaw_depth']} is not allowed: "
+                          f"a number below freeze.depth = {fz['depth']} (hysteresis: a grain "
+                          f"thaws before the surface reaches the depth where it froze)")
     contact_parameters(cfg)      # raises on Δt above the stability limit
     return cfg
 

@@ -98,6 +98,11 @@ class DemSystem:
         self.diameter = d.copy()
         self.radius = 0.5 * d
         self.free = np.ascontiguousarray(1 - np.asarray(fixed, dtype=np.int8).reshape(n), np.int8)
+        # free0: free by construction (never changes); free = free0 and not frozen (the freeze
+        # shortcut, :meth:`update_frozen`); slow: below the freeze speed at the last check
+        self.free0 = self.free.copy()
+        self.frozen = np.zeros(n, np.int8)
+        self.slow = np.zeros(n, np.int8)
         self.fluid = fluid or FluidParams()
         fl = self.fluid
         self.shape = shape
@@ -316,9 +321,50 @@ class DemSystem:
                    f"crushed together (overlap blow-up) or skin too large")
         raise HealthError(f"DEM health guard at {where}: {msg}")
 
+    # ------------------------------------------------------------------ freeze shortcut
+    def update_frozen(self, depth, thaw_depth, speed, columns=3):
+        """The freeze shortcut (issue 6): grains buried in a bed at rest are frozen, the rest
+        thawed; returns (frozen now, changed).
+
+        A free grain freezes when its top lies more than ``depth`` diameters below the local
+        bed surface (the LOWEST column surface within ±``columns`` columns of width D, so a
+        scour slope next to it counts) and its speed |v| + |ω| r was below ``speed`` [m/s] at
+        this check and the previous one. A frozen grain thaws when its top comes within
+        ``thaw_depth`` (< depth) diameters of that surface, i.e. before the scour reaches
+        it. A frozen grain is a fixed grain of the kernels: it is not integrated, its velocity
+        is zero, it gets no fluid force, pairs of two frozen or fixed grains leave the Verlet
+        table (their tangential springs restart from zero after a thaw; the normal overlap,
+        hence the force, is kept by the unchanged positions), and a contact with a moving grain
+        is damped as a contact with a fixed grain. The table is rebuilt when a flag changes.
+        """
+        if not 0.0 <= thaw_depth < depth:
+            raise ValueError(f"freeze: thaw_depth = {thaw_depth} must be >= 0 and below "
+                             f"depth = {depth}")
+        nc = self.zs.size
+        pad = np.pad(self.zs, columns, mode="edge")
+        zmin = np.lib.stride_tricks.sliding_window_view(pad, 2 * columns + 1).min(axis=1)
+        col = np.clip(((self.x - self.col_x0) / self.col_dx).astype(np.int64), 0, nc - 1)
+        below = (zmin[col] - (self.z + self.radius)) / self.diameter
+        slow = (np.hypot(self.vx, self.vz) + np.abs(self.om) * self.radius) < speed
+        movable = self.free0 != 0
+        freeze = movable & (self.frozen == 0) & slow & (self.slow != 0) & (below > depth)
+        thaw = (self.frozen != 0) & (below < thaw_depth)
+        self.slow[:] = slow
+        changed = int(freeze.sum() + thaw.sum())
+        if changed:
+            self.frozen[freeze] = 1
+            self.frozen[thaw] = 0
+            for a in (self.vx, self.vz, self.om, self.hx, self.hz, self.ho,
+                      self.vxb, self.vzb, self.omb):
+                a[freeze] = 0.0
+            self.ff[freeze] = 0.0
+            self.free[:] = movable & (self.frozen == 0)
+            self.rebuild()
+        return int(self.frozen.sum()), changed
+
     # ------------------------------------------------------------------ diagnostics
     def kinetic_energy(self):
-        f = self.free != 0
+        f = self.free0 != 0
         return float(np.sum(0.5 * self.mass[f] * (self.vx[f] ** 2 + self.vz[f] ** 2)
                             + 0.5 * self.inertia[f] * self.om[f] ** 2))
 
@@ -337,7 +383,7 @@ class DemSystem:
                     # full table: a grain pair appears in both rows
                     w = 0.5 if (self.free[j] and not self.half_list) else 1.0
                     e += w * (0.5 * kn * ov ** 2 + 0.5 * ks * self.spring[i, k] ** 2)
-            if not self.free[i]:
+            if not self.free0[i]:
                 continue
             r = self.radius[i]
             for ov, s in ((self.domain.x_left - (self.x[i] - r), self.wall_spring[i, 0]),
@@ -349,7 +395,7 @@ class DemSystem:
         return e
 
     def potential_energy(self):
-        f = self.free != 0
+        f = self.free0 != 0
         return float(np.sum(self.weight[f] * self.z[f]))
 
     def reset_diagnostics(self):
@@ -361,7 +407,8 @@ class DemSystem:
 
     # ------------------------------------------------------------------ checkpoint
     STATE = ("x", "z", "vx", "vz", "om", "hx", "hz", "ho", "ff", "nbr", "nnbr", "spring", "wall_spring", "xref", "zref",
-             "zs", "phi", "moving", "flux_acc", "rate_acc", "ke_acc", "maxov", "ncont")
+             "zs", "phi", "moving", "flux_acc", "rate_acc", "ke_acc", "maxov", "ncont",
+             "free", "frozen", "slow")
 
     def state_dict(self):
         out = {k: getattr(self, k).copy() for k in self.STATE}
@@ -371,6 +418,8 @@ class DemSystem:
 
     def load_state(self, st):
         for k in self.STATE:
+            if k in ("free", "frozen", "slow") and k not in st:
+                continue                    # a checkpoint from before the freeze shortcut
             getattr(self, k)[...] = st[k]
         self.step = int(st["step"])
         self.t_start = float(st["t_start"])

@@ -149,6 +149,9 @@ class SedimentWriter:
         v = ds.createVariable("flux", "f8", ("diag", "section", "mode"))
         v.units = "m2 s-1"
         v.long_name = "net volumetric grain flux per unit width through the section, seaward positive"
+        v = ds.createVariable("frozen_grains", "i4", ("diag",))
+        v.long_name = ("grains frozen by the freeze shortcut at the end of the interval "
+                       "(0 when the shortcut is off)")
         v = ds.createVariable("transport_rate", "f8", ("diag", "mode"))
         v.units = "m2 s-1"
         v.long_name = "bed-averaged volumetric transport rate per unit width"
@@ -171,7 +174,9 @@ class SedimentWriter:
         n = max(s.diag_steps, 1)
         dur = n * s.dt
         ds["diag_time"][k] = t
-        ds["kinetic_energy"][k] = float(np.sum(s.ke_acc[s.free != 0])) / n
+        ds["kinetic_energy"][k] = float(np.sum(s.ke_acc[s.free0 != 0])) / n
+        if "frozen_grains" in ds.variables:      # absent in a .part from an older version
+            ds["frozen_grains"][k] = int(s.frozen.sum())
         ds["max_overlap"][k] = float(np.max(s.maxov)) if s.n else 0.0
         if s.sections.size:
             ds["flux"][k] = np.sum(s.flux_acc, axis=0) / dur

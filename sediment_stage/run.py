@@ -95,6 +95,8 @@ def run(cfg, fluid_path, bed_path, out, threads=1, resume=False):
     diag_every = max(1, int(round(o["diag_interval"] / dt)))
     snap_every = diag_every * max(1, int(round(o["snapshot_interval"] / (diag_every * dt))))
     n_total = diag_every * max(1, int(round(fl["duration"] / (diag_every * dt))))
+    fz = cfg["freeze"]
+    freeze_every = diag_every * max(1, int(round(fz["interval"] / (diag_every * dt))))
     src.check_time(t_begin, t_begin + n_total * dt)
     threads = set_threads(threads)
     s, eff = build_run_system(cfg, bedd, threads)
@@ -111,7 +113,9 @@ def run(cfg, fluid_path, bed_path, out, threads=1, resume=False):
                  packing_fraction=float(a["packing_fraction"]), dt_dem=dt,
                  snapshot_interval=snap_every * dt, diag_interval=diag_every * dt,
                  fluid_source=fl["source"], velocity_scale=eff.velocity_scale,
-                 gravity_model=eff.gravity, nu_model=eff.nu, threads=threads)
+                 gravity_model=eff.gravity, nu_model=eff.nu, threads=threads,
+                 freeze=int(fz["enabled"]), freeze_depth=fz["depth"],
+                 freeze_thaw_depth=fz["thaw_depth"], freeze_speed=fz["speed"])
     attrs.update(cfgmod_provenance(cfg, fluid_path, bed_path))
     k_snap = k_diag = 0
     resumed = False
@@ -142,6 +146,8 @@ def run(cfg, fluid_path, bed_path, out, threads=1, resume=False):
             frames = src.bracket(s.time)
             to_frame = max(1, int(math.ceil((frames[5] - s.time) / dt - 1e-6)))
             s.advance(min(nxt - s.step, to_frame), frames)
+            if fz["enabled"] and s.step % freeze_every == 0 and s.step < n_total:
+                s.update_frozen(fz["depth"], fz["thaw_depth"], fz["speed"])
             if s.step % diag_every == 0 or s.step == n_total:
                 writer.diagnostics(k_diag, s.time, s, bed_length)
                 k_diag += 1
@@ -160,9 +166,10 @@ def run(cfg, fluid_path, bed_path, out, threads=1, resume=False):
                 rate = (s.step - step0) / max(now - wall0, 1e-9)
                 eta = (n_total - s.step) / max(rate, 1e-9)
                 log.info("step %d, t %.5g/%.5g s, dt %.3g s, wall %.1f s, ETA %.1f s, max overlap "
-                         "%.3g D, KE %.3g J", s.step, s.time, t_begin + n_total * dt, dt,
-                         now - wall0, eta, float(np.max(s.maxov)) / g["diameter"],
-                         s.kinetic_energy())
+                         "%.3g D, KE %.3g J, frozen %d/%d", s.step, s.time,
+                         t_begin + n_total * dt, dt, now - wall0, eta,
+                         float(np.max(s.maxov)) / g["diameter"], s.kinetic_energy(),
+                         int(s.frozen.sum()), int(s.free0.sum()))
         ok = True
     finally:
         src.close()
@@ -180,7 +187,8 @@ def run(cfg, fluid_path, bed_path, out, threads=1, resume=False):
 def cfgmod_provenance(cfg, fluid_path, bed_path):
     from field_contract import provenance_attrs
     return provenance_attrs(
-        "sediment_stage.run", cfgmod.section(cfg, "grain", "contact", "fluid", "output", "health"),
+        "sediment_stage.run", cfgmod.section(cfg, "grain", "contact", "fluid", "output", "health",
+                                             "freeze"),
         inputs={"fluid": read_provenance(fluid_path), "bed": read_provenance(bed_path)})
 
 
