@@ -196,13 +196,18 @@ rule bed:
     params:
         cfg=lambda w: BEDS[w.bed],
         src=SED_SRC,
+        # the configured count, not Snakemake's {threads} (scaled down to --cores): the DEM
+        # sums in a thread-count-dependent order, and the settling amplifies that round-off
+        # into another packing, so the bed is a function of its config alone
+        threads=THREADS["bed"],
     log:
         "logs/bed/{bed}.log",
     benchmark:
         "benchmarks_out/bed/{bed}.tsv"
     threads: THREADS["bed"]
     shell:
-        "{PY} -m sediment_stage bed --config {input.cfg} --out {output} --threads {threads} 2> {log}"
+        "{PY} -m sediment_stage bed --config {input.cfg} --out {output} "
+        "--threads {params.threads} 2> {log}"
 
 
 rule sediment:
@@ -215,6 +220,7 @@ rule sediment:
     params:
         cfg=lambda w: sediment_config(w.case, w.sed),
         src=SED_SRC,
+        threads=THREADS["sediment"],      # the configured count (see rule bed)
     log:
         "logs/sediment/{case}/{sed}.log",
     benchmark:
@@ -222,7 +228,7 @@ rule sediment:
     threads: THREADS["sediment"]
     shell:
         "{PY} -m sediment_stage run --config {input.cfg} --fluid {input.fluid} --bed {input.bed} "
-        "--out {output} --threads {threads} 2> {log}"
+        "--out {output} --threads {params.threads} 2> {log}"
 
 
 rule analysis_case:
