@@ -27,16 +27,18 @@ from field_contract import FieldWriter
 class Gauges:
     """Free-surface gauges at x positions; eta [m] above still water level ``h``."""
 
-    def __init__(self, x, still_water_level, z_bottom, z_top, dz_sample=None):
+    def __init__(self, x, still_water_level, z_bottom, z_top, dz_sample=None,
+                 from_bottom=False):
         self.x = np.ascontiguousarray(x, dtype=np.float64)
         self.h = float(still_water_level)
         self.z_bottom = float(z_bottom)
         self.z_top = float(z_top)
         self.dz_sample = dz_sample
+        self.from_bottom = bool(from_bottom)
 
     def measure(self, sim):
         zs = sim.surface_height(self.x, z_bottom=self.z_bottom, z_top=self.z_top,
-                                dz_sample=self.dz_sample)
+                                dz_sample=self.dz_sample, from_bottom=self.from_bottom)
         return zs - self.h
 
 

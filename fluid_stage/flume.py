@@ -133,9 +133,14 @@ FLUME_SCHEMA = {
                 "ramp": {"enum": ["cosine", "linear", "none"], "default": "cosine"},
                 "ramp_periods": dict(_NONNEG, default=2.0),
                 "absorption": {"enum": ["awas", "none"], "default": "awas"},
+                "awas_gauge": {"enum": ["follow", "fixed"], "default": "follow",
+                               "description": "follow: the AWAS gauge rides a fixed distance "
+                                              "in front of the moving face (a paddle-mounted "
+                                              "gauge); fixed: at a fixed x"},
                 "awas_gauge_distance": dict(_NUM_OR_NULL, default=None,
-                                            description="[m] from the mean face; default "
-                                                        "S/2 + 5 dp"),
+                                            description="[m]; follow: from the moving face, "
+                                                        "default 2 h + dp; fixed: from the "
+                                                        "mean face, default S/2 + 5 dp"),
                 "drift_periods": dict(_NONNEG, default=5.0,
                                       description="leak time of the AWAS integral [T]; 0 off"),
                 "drift_filter": {"enum": ["leak", "highpass"], "default": "leak",
@@ -243,8 +248,8 @@ class FlumePlan:
     gauge_x: np.ndarray
     probe_x: np.ndarray
     probe_z: np.ndarray
-    awas_gauge_x: float
-    awas_gauge_distance: float
+    awas_gauge_x: float             # fixed gauge: its x; follow: x at the mean face position
+    awas_gauge_distance: float      # fixed: from the mean face; follow: from the moving face
     t_end: float
     t_store0: float
     dt_frame: float
@@ -307,12 +312,21 @@ def make_plan(case_name: str, case: dict, section: dict | None) -> FlumePlan:
     layers = wall_layers_for(coefh)
     wall_top = dp * math.ceil((h + 2 * H) / dp - 1e-9) + 2 * dp
     dist = wm["awas_gauge_distance"]
-    awas_d = 0.5 * stroke + abs(x2) + 5 * dp if dist is None else float(dist)
     front_limit = paddle_x - 0.5 * stroke - abs(x2) - 2 * h_sph   # seaward end of clear water
-    if not (0.5 * stroke + abs(x2) + 2 * h_sph <= awas_d <= paddle_x - 2 * h_sph):
+    if wm["awas_gauge"] == "follow":
+        # riding in front of the face: the kernel support (2 h) stays clear of the piston
+        # particles (the fluid ends ~dp/2 before the face), so the gauge never reads the
+        # kernel-sum deficit at the piston, which moved a fixed gauge's reading with the
+        # paddle and fed back into the AWAS correction (xie2, dp 0.01, ~9 s)
+        awas_d = 2 * h_sph + dp if dist is None else float(dist)
+        lo, hi = 2 * h_sph + 0.5 * dp, front_limit - 2 * h_sph
+    else:
+        awas_d = 0.5 * stroke + abs(x2) + 5 * dp if dist is None else float(dist)
+        lo, hi = 0.5 * stroke + abs(x2) + 2 * h_sph, paddle_x - 2 * h_sph
+    if not (lo <= awas_d <= hi):
         _err(f"flume.wavemaker.awas_gauge_distance = {dist!r}: the gauge must be in the water in "
-             f"front of the moving paddle; allowed {0.5 * stroke + abs(x2) + 2 * h_sph:.4g} .. "
-             f"{paddle_x - 2 * h_sph:.4g} m")
+             f"front of the moving paddle ({wm['awas_gauge']} gauge); allowed {lo:.4g} .. "
+             f"{hi:.4g} m")
     run = sec["run"]
     fpp = run["frames_per_period"]
     if fpp < 10:
@@ -504,7 +518,10 @@ def run_flume(plan: FlumePlan, out, threads=None, max_wall_s=None) -> dict:
     attrs = file_attributes(plan, opt, wm, info, config)
     z_scan_top = min(plan.h + 2.5 * plan.H, plan.domain[3])
     gauges = Gauges(plan.gauge_x, plan.h, 0.0, z_scan_top)
-    awas_gauge = Gauges([plan.awas_gauge_x], plan.h, 0.0, z_scan_top)
+    # the AWAS gauge scans up from the bed (the connected water column: a splash or a sheet
+    # on the paddle face above it is not the surface the absorption must see)
+    awas_gauge = Gauges([plan.awas_gauge_x], plan.h, 0.0, z_scan_top, from_bottom=True)
+    follow = plan.section["wavemaker"]["awas_gauge"] == "follow"
     probes = Probes(plan.probe_x, plan.probe_z)
     # chunks: a whole number per frame, each about update_steps steps of the acoustic dt
     dt_est = opt.cfl * opt.smoothing_length / opt.sound_speed
@@ -531,12 +548,17 @@ def run_flume(plan: FlumePlan, out, threads=None, max_wall_s=None) -> dict:
         for i_frame in range(1, n_frames_total + 1):
             for j in range(n_chunk):
                 t_now = sim.t
-                eta_m = float(awas_gauge.measure(sim)[0]) if wm.absorption == "awas" else None
+                eta_m, gauge_d = None, None
+                if wm.absorption == "awas":
+                    if follow:      # ride in front of the face; distance from the mean face
+                        awas_gauge.x[0] = wm.face_x(plan.paddle_x) - plan.awas_gauge_distance
+                        gauge_d = plan.paddle_x - awas_gauge.x[0]
+                    eta_m = float(awas_gauge.measure(sim)[0])
                 t_next = ((i_frame - 1) * n_chunk + j + 1) * dt_chunk
                 if j == n_chunk - 1:
                     t_next = i_frame * plan.dt_frame
                 dtc = t_next - t_now
-                u_in = wm.command(t_now, dtc, eta_m)
+                u_in = wm.command(t_now, dtc, eta_m, gauge_distance=gauge_d)
                 sim.set_body_velocity(0, -u_in, 0.0)      # into the fluid = -x
                 w0 = _time.perf_counter()
                 sim.advance(t_stop=t_next)

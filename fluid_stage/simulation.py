@@ -403,14 +403,18 @@ class Simulation:
                            u, w, frac)
         return u, w, frac
 
-    def surface_height(self, gauge_x, z_bottom=None, z_top=None, dz_sample=None, threshold=0.5):
+    def surface_height(self, gauge_x, z_bottom=None, z_top=None, dz_sample=None, threshold=0.5,
+                       from_bottom=False):
         """Free-surface height z_s [m] at each gauge x (kernel-sum threshold 0.5, scanned down
-        from z_top in steps of dp/4); NaN where dry. The elevation is z_s - still water level."""
+        from z_top in steps of dp/4, or with ``from_bottom`` up from z_bottom + 2h: the top of
+        the water column connected to the bed, blind to splashes above it); NaN where dry.
+        The elevation is z_s - still water level."""
         gx = np.ascontiguousarray(np.atleast_1d(gauge_x), dtype=np.float64)
         out = np.empty(gx.size)
         z0 = self.domain[2] if z_bottom is None else z_bottom
         z1 = self.domain[3] if z_top is None else z_top
         dz = 0.25 * self.options.dp if dz_sample is None else dz_sample
         L.surface_height(self.x, self.z, self.rho, self.kind, self._ws["cell_start"], self.fp,
-                         self.ip, gx, float(z0), float(z1), float(dz), float(threshold), out)
+                         self.ip, gx, float(z0), float(z1), float(dz), float(threshold),
+                         bool(from_bottom), out)
         return out

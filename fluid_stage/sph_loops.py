@@ -927,12 +927,33 @@ def fluid_kernel_sum(x, z, rho, kind, cell_start, fp, ip, xp, zp):
 
 @njit(**JIT)
 def surface_height(x, z, rho, kind, cell_start, fp, ip, gauge_x, z_bottom, z_top, dz_sample,
-                   threshold, out):
+                   threshold, from_bottom, out):
     """Free-surface height at each gauge x: scanning down from z_top, the first height where
     the fluid kernel sum reaches ``threshold`` (0.5: half support in water, as the
-    DualSPHysics gauges), linearly interpolated between samples; NaN if dry down to z_bottom."""
+    DualSPHysics gauges), linearly interpolated between samples; NaN if dry down to z_bottom.
+    ``from_bottom``: scanning UP from z_bottom + 2h (full support in water above a bed at
+    z_bottom), the first height where the sum falls below ``threshold``: the top of the water
+    column connected to the bed (a drop or a splash above it is not seen); NaN if the sum is
+    below the threshold already at the start (dry or thinner than 2h), z_top if never."""
+    h2 = 2.0 * fp[F_H]
     for g in range(gauge_x.size):
         xg = gauge_x[g]
+        if from_bottom:
+            zp = z_bottom + h2
+            s_below = fluid_kernel_sum(x, z, rho, kind, cell_start, fp, ip, xg, zp)
+            out[g] = np.nan
+            if s_below < threshold:
+                continue
+            out[g] = z_top
+            while zp < z_top:
+                zn = zp + dz_sample
+                s = fluid_kernel_sum(x, z, rho, kind, cell_start, fp, ip, xg, zn)
+                if s < threshold:
+                    out[g] = zp + dz_sample * (s_below - threshold) / (s_below - s)
+                    break
+                zp = zn
+                s_below = s
+            continue
         zp = z_top
         s_above = fluid_kernel_sum(x, z, rho, kind, cell_start, fp, ip, xg, zp)
         out[g] = np.nan

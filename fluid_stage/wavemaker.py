@@ -137,14 +137,17 @@ class PistonWavemaker:
         return self.ramp_factor(t - distance * self.k / self.omega) * eta
 
     # ---------------------------------------------------------------- control step
-    def command(self, t, dt_chunk, eta_measured=None):
+    def command(self, t, dt_chunk, eta_measured=None, gauge_distance=None):
         """Velocity into the fluid [m/s] to hold over [t, t + dt_chunk].
 
         ``eta_measured``: elevation at the AWAS gauge at time t (ignored without absorption;
         NaN, e.g. a dry gauge, is treated as no information: no correction this chunk).
+        ``gauge_distance``: the gauge's distance from the MEAN face at time t when it moves
+        with the paddle (default: the fixed ``self.gauge_distance``).
         """
         if self.absorption == "awas" and eta_measured is not None and math.isfinite(eta_measured):
-            err = self.target_elevation(t, self.gauge_distance) - eta_measured
+            d = self.gauge_distance if gauge_distance is None else gauge_distance
+            err = self.target_elevation(t, d) - eta_measured
             self.last_eta_error = err
             # leaky integral of the AWAS velocity correction (drift correction)
             leak = dt_chunk / (self.drift_periods * self.T) if self.drift_periods > 0 else 0.0

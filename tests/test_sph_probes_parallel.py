@@ -43,6 +43,20 @@ def test_grid_interpolation_and_gauges_on_still_tank():
     zs = sim.surface_height(gx)
     np.testing.assert_allclose(zs, cfg["geometry"]["water_height"], atol=0.5 * dp)
     assert np.isnan(sim.surface_height([-0.5 * dp])[0]) or sim.surface_height([-0.5 * dp])[0] < 0.3
+    # scanned up from the bed: the same surface in a still tank (the AWAS gauge's mode) ...
+    np.testing.assert_allclose(sim.surface_height(gx, z_bottom=0.0, z_top=0.45, from_bottom=True), zs,
+                               atol=0.25 * dp)
+    # ... but blind to a drop above it, which the downward scan takes for the surface
+    fl_idx = np.flatnonzero(fl)
+    # (6 surface particles from the far end of the tank, put 9 cm above the surface at gx[3])
+    far = fl_idx[np.argsort(np.abs(sim.x[fl_idx] - gx[0]) + np.abs(sim.z[fl_idx] - 0.30))[:6]]
+    sim.x[far] += gx[3] - gx[0]
+    sim.z[far] += 0.09
+    sim._sort()
+    down = sim.surface_height([gx[3]], z_top=0.45)[0]
+    up = sim.surface_height([gx[3]], z_bottom=0.0, z_top=0.45, from_bottom=True)[0]
+    assert down > 0.35                         # the drop (~0.39 m) read as the surface
+    assert abs(up - 0.3) < dp                  # the water column under it
 
 
 def test_moving_body_and_exact_stop_time():
