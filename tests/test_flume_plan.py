@@ -131,3 +131,18 @@ def test_core_cli_dispatches_flume_runs(tmp_path, capsys):
     scene = tmp_path / "s.yaml"
     scene.write_text(yaml.safe_dump({"scene": "dambreak"}))
     assert not F.is_flume_invocation(["--config", str(scene), "--out", str(out)])
+
+
+def test_awas_gauge_follows_the_face_clear_of_the_piston_kernel_support():
+    """Default: the AWAS gauge rides 2h + dp in front of the moving face, so its kernel support
+    (2h) never reaches the piston particles (the fluid ends ~dp/2 before the face); 'fixed'
+    keeps S/2 + 5 dp from the mean face; a follow distance inside the support is refused."""
+    p = _plan("xie2")
+    h_sph = p.section["physics"]["coefh"] * p.dp
+    assert p.section["wavemaker"]["awas_gauge"] == "follow"
+    assert p.awas_gauge_distance == pytest.approx(2 * h_sph + p.dp)
+    q = _plan("xie2", wavemaker={"awas_gauge": "fixed"})
+    S = wt.piston_stroke(q.H, q.T, q.h)
+    assert q.awas_gauge_distance == pytest.approx(0.5 * S + 5 * q.dp)
+    with pytest.raises(F.FlumeConfigError, match="awas_gauge_distance = 0.02"):
+        _plan("xie2", wavemaker={"awas_gauge_distance": 0.02})
