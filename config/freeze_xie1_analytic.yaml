@@ -25,5 +25,11 @@ sediment:
     frozen: {freeze.enabled: true}
     full_velocity: {fluid.shields_scaling: velocity}
     frozen_velocity: {fluid.shields_scaling: velocity, freeze.enabled: true}
+    frozen_still: {freeze.enabled: true, freeze.speed: 1.0e-5}
+    frozen_still_velocity: {fluid.shields_scaling: velocity, freeze.enabled: true,
+                            freeze.speed: 1.0e-5}
+    frozen6: {freeze.enabled: true, freeze.depth: 6.0, freeze.thaw_depth: 5.0}
+    frozen6_velocity: {fluid.shields_scaling: velocity, freeze.enabled: true,
+                       freeze.depth: 6.0, freeze.thaw_depth: 5.0}
 analysis:
   options: {final_window_periods: 2, fit_start_periods: 1}

@@ -16,4 +16,9 @@ python -m benchmarks study_shortcuts --out docs/studies/shortcuts.csv \
  --pair "fluid 7 periods vs 15 (7 T; velocity scaling)=$R/sph_cycle_0p5L_velocity,$R/spinup4_cycle_0p5L_velocity,$R/sph_cycle_0p5L_velocity/$F,$R/spinup4_cycle_0p5L_velocity/$F" \
  --pair "analytic fluid vs SPH (60 T)=docs/results/xie1_60T_sph,docs/results/xie1_60T" \
  --pair "noise: bed seed 2 vs 1 (7 T)=$R/sph_cycle_0p5L,$R/sph_cycle_0p5L_seed2" \
- --pair "noise: bed seed 2 vs 1 (7 T; velocity scaling)=$R/sph_cycle_0p5L_velocity,$R/sph_cycle_0p5L_velocity_seed2"
+ --pair "noise: bed seed 2 vs 1 (7 T; velocity scaling)=$R/sph_cycle_0p5L_velocity,$R/sph_cycle_0p5L_velocity_seed2" \
+ --pair "freeze 4 D, rest 2 mm/s vs full (7 T; analytic, 0.75 L x 4 cm)=$R/analytic_0p75L_4cm_full,$R/analytic_0p75L_4cm_frozen,$R/analytic_0p75L_4cm_full/$B,$R/analytic_0p75L_4cm_frozen/$B" \
+ --pair "freeze 6 D, rest 2 mm/s vs full (7 T; analytic, 0.75 L x 4 cm)=$R/analytic_0p75L_4cm_full,$R/analytic_0p75L_4cm_frozen6,$R/analytic_0p75L_4cm_full/$B,$R/analytic_0p75L_4cm_frozen6/$B" \
+ --pair "freeze 4 D, rest 0.01 mm/s vs full (7 T; analytic, 0.75 L x 4 cm)=$R/analytic_0p75L_4cm_full,$R/analytic_0p75L_4cm_frozen_still,$R/analytic_0p75L_4cm_full/$B,$R/analytic_0p75L_4cm_frozen_still/$B" \
+ --pair "freeze 4 D, rest 2 mm/s vs full (7 T; analytic, 0.75 L x 4 cm; velocity scaling)=$R/analytic_0p75L_4cm_full_velocity,$R/analytic_0p75L_4cm_frozen_velocity,$R/analytic_0p75L_4cm_full_velocity/$B,$R/analytic_0p75L_4cm_frozen_velocity/$B" \
+ --pair "freeze 6 D, rest 2 mm/s vs full (7 T; analytic, 0.75 L x 4 cm; velocity scaling)=$R/analytic_0p75L_4cm_full_velocity,$R/analytic_0p75L_4cm_frozen6_velocity,$R/analytic_0p75L_4cm_full_velocity/$B,$R/analytic_0p75L_4cm_frozen6_velocity/$B"
