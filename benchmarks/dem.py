@@ -137,6 +137,9 @@ def main(argv=None):
     logging.basicConfig(level=logging.WARNING)
     load_start = os.getloadavg()
     import numba
+    if "PYTEST_CURRENT_TEST" not in os.environ:     # a program of its own: the CLIs' layer
+        from field_contract import prefer_workqueue_threading_layer
+        prefer_workqueue_threading_layer()
     max_t = min(2, numba.config.NUMBA_NUM_THREADS)
     rows = []
     if a.quick:
@@ -195,6 +198,8 @@ def main(argv=None):
                                    parallel_region_overhead_1t=overhead,
                                    load_average=dict(start=load_start, end=load_end,
                                                      cpus=os.cpu_count()),
+                                   threading_layer=numba.threading_layer()
+                                   if max_t > 1 else "serial",
                                    targets=dict(one_thread=17.0, fluid=11.0, speedup_20k=1.6),
                                    reference=dict(lammps=11.5, liggghts=[5.1, 7.6], yade=1.6)),
                               indent=1))

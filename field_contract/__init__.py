@@ -44,6 +44,30 @@ CYCLE_VARS = ("u_cycle", "w_cycle")
 SOURCES = ("wcsph", "analytic")
 
 
+def prefer_workqueue_threading_layer() -> str:
+    """Use numba's ``workqueue`` threading layer in a process that runs one stage as a program
+    (the stage CLIs and the benchmarks call it, nothing calls it on import), unless
+    NUMBA_THREADING_LAYER is set; return the layer chosen.
+
+    Why: with the default OpenMP layer a loaded machine (more runnable threads than cores, as in
+    a Snakemake job mix or on a shared box) makes every parallel region wait for a descheduled
+    worker, and both stages launch several per step. Measured on the 2-core machine, 2 threads,
+    one other 1-thread job running (load ~3):
+
+    * fluid, 40k particles (load ~7): 113 ms per step with omp, 42-55 ms with workqueue;
+    * DEM, Xie-1 bed of 3,351 grains (``config/paper.yaml``): 670 steps/s with omp,
+      3,850 steps/s with workqueue, same process inputs, same minute (5.7x).
+
+    The layer is process-wide and fixed at the first parallel launch; workqueue forbids nested
+    parallel launches (neither stage has any). The result does not depend on the layer: both
+    stages split their loops into the same blocks for a given thread count.
+    """
+    import numba
+    if "NUMBA_THREADING_LAYER" not in os.environ:
+        numba.config.THREADING_LAYER = "workqueue"
+    return numba.config.THREADING_LAYER
+
+
 class FieldFileError(ValueError):
     """A file does not satisfy the fluid-field contract; the message says what and where."""
 

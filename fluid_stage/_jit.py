@@ -58,19 +58,9 @@ def _invalidate_stale_cache() -> None:
 _invalidate_stale_cache()
 
 
-def prefer_workqueue_threading_layer() -> str:
-    """Use numba's ``workqueue`` threading layer in a process that runs the fluid stage only
-    (called by the CLIs and the benchmark, not on import), unless NUMBA_THREADING_LAYER is set.
-
-    Why: with the default OpenMP layer a loaded machine (more runnable threads than cores, as in
-    a Snakemake job mix or on this shared 2-core box) makes every one of the ~6 parallel regions
-    per step wait for a descheduled worker; measured at 40k particles, 2 threads, load ~7: 113 ms
-    per step with omp vs 42-55 ms with workqueue. The layer is process-wide and fixed at the first
-    parallel launch; workqueue forbids nested parallel launches (the fluid loops have none).
-    """
-    if "NUMBA_THREADING_LAYER" not in os.environ:
-        numba.config.THREADING_LAYER = "workqueue"
-    return numba.config.THREADING_LAYER
+# one definition for both stages: field_contract.prefer_workqueue_threading_layer (the reason
+# and the measurements are in its docstring)
+from field_contract import prefer_workqueue_threading_layer  # noqa: E402,F401
 
 
 def set_threads(n_threads: int | None) -> int:

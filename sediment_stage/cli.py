@@ -7,6 +7,12 @@ import sys
 
 
 def main(argv=None):
+    if argv is None:
+        # run as a program (python -m sediment_stage): choose numba's threading layer before any
+        # parallel launch (why: field_contract.prefer_workqueue_threading_layer); a caller
+        # passing argv (tests, other tools) keeps its own
+        from field_contract import prefer_workqueue_threading_layer
+        prefer_workqueue_threading_layer()
     p = argparse.ArgumentParser(prog="python -m sediment_stage",
                                 description="2D DEM sediment stage (paper Eqs. 12–21)")
     sub = p.add_subparsers(dest="cmd", required=True)

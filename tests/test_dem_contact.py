@@ -142,3 +142,38 @@ def test_parallel_equals_serial():
         out.append(np.r_[s.x, s.z, s.vx, s.vz, s.om])
     scale = np.abs(out[0]).max()
     assert np.max(np.abs(out[0] - out[1])) <= 1e-10 * scale
+
+
+_LAYER_SCRIPT = r"""
+import json, sys
+import numpy as np, numba
+from sediment_stage import config
+from sediment_stage.bed import initial_packing
+from sediment_stage.bed import make_system
+cfg = config.validate({"bed": {"x1": 0.06, "thickness": 0.012, "seed": 5}})
+x, z, fixed, zb = initial_packing(cfg)
+s = make_system(cfg, x, z, fixed, zb, threads=2)
+s.advance(3000)
+print(json.dumps(dict(layer=numba.threading_layer(),
+                      state=np.r_[s.x, s.z, s.vx, s.vz, s.om].tolist())))
+"""
+
+
+def test_threading_layer_does_not_change_the_result():
+    """The stage CLIs run numba's workqueue layer (field_contract.
+    prefer_workqueue_threading_layer: 5.7x faster under load than OpenMP); the DEM splits its
+    loops into one block per thread whatever the layer, so the two layers give the same bits."""
+    import json
+    import os
+    import subprocess
+    import sys
+    out = {}
+    for layer in ("workqueue", "omp"):
+        env = dict(os.environ, NUMBA_THREADING_LAYER=layer, NUMBA_NUM_THREADS="2")
+        r = subprocess.run([sys.executable, "-c", _LAYER_SCRIPT], env=env, capture_output=True,
+                           text=True, timeout=600)
+        assert r.returncode == 0, r.stderr[-2000:]
+        d = json.loads(r.stdout.strip().splitlines()[-1])
+        assert d["layer"] == layer
+        out[layer] = np.array(d["state"])
+    assert np.array_equal(out["workqueue"], out["omp"])
