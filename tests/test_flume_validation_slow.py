@@ -5,6 +5,10 @@ from `python -m fluid_stage validate-flume --case xie1 --out results/validation/
 Tolerances: REFERENCE.md §9 W3 (first node at L/4 +- 0.05 L), W4 (range at the wall 2H
 +- 10 %), W5 (near-bed node velocity +- 15 %), W6 (K_r >= 0.9), S1 (streaming toward the
 antinodes); issue 4: the antinode range varies < 10 % over >= 5 consecutive periods.
+
+Last recorded (docs/validation/flume_*_follow.json, docs/flume.md): W3-W6 and the steadiness pass
+for all three cases; the S1 sign check fails for xie1 and xie4 (the Stokes layer is 1/16 of dp),
+so those two fail on the last assert: a known open defect of issue 4, not hidden here.
 """
 import json
 
@@ -15,7 +19,7 @@ from fluid_stage.flume_validation import cli_validate
 
 @pytest.mark.slow
 @pytest.mark.timeout(6 * 3600)
-@pytest.mark.parametrize("case", ["xie1", "xie4"])
+@pytest.mark.parametrize("case", ["xie1", "xie2", "xie4"])
 def test_standing_wave_at_default_resolution(case, tmp_path):
     out = tmp_path / f"flume_{case}.json"
     assert cli_validate(["--case", case, "--out", str(out), "--threads", "2"]) == 0
