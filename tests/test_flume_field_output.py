@@ -34,7 +34,10 @@ class StandingWaveSim:
         return a * np.cos(self.k * x + self.om * self.t) + self.K * a * np.cos(
             self.k * x - self.om * self.t)
 
-    def surface_height(self, gauge_x, z_bottom=None, z_top=None, dz_sample=None):
+    def surface_height(self, gauge_x, z_bottom=None, z_top=None, dz_sample=None,
+                       from_bottom=False):
+        # one connected water column: the scan from the bed (AWAS follow gauge) and the scan
+        # from the top see the same surface
         return self.h + self.eta(np.asarray(gauge_x))
 
     def interpolate_grid(self, gx, gz):
