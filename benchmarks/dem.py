@@ -137,9 +137,6 @@ def main(argv=None):
     logging.basicConfig(level=logging.WARNING)
     load_start = os.getloadavg()
     import numba
-    if "PYTEST_CURRENT_TEST" not in os.environ:     # a program of its own: the CLIs' layer
-        from field_contract import prefer_workqueue_threading_layer
-        prefer_workqueue_threading_layer()
     max_t = min(2, numba.config.NUMBA_NUM_THREADS)
     rows = []
     if a.quick:

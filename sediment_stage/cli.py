@@ -7,12 +7,13 @@ import sys
 
 
 def main(argv=None):
-    if argv is None:
-        # run as a program (python -m sediment_stage): choose numba's threading layer before any
-        # parallel launch (why: field_contract.prefer_workqueue_threading_layer); a caller
-        # passing argv (tests, other tools) keeps its own
-        from field_contract import prefer_workqueue_threading_layer
-        prefer_workqueue_threading_layer()
+    # numba's threading layer: the default (OpenMP here), not the fluid CLI's workqueue. The
+    # DEM launches two short parallel regions per substep, and on a quiet 2-core machine the
+    # workqueue's sleeping workers cost 3.2x (2,780 vs 9,000 steps/s on the paper.yaml bed);
+    # on a machine shared with other jobs OpenMP's spinning workers cost 5.7x (670 vs 3,850).
+    # Snakemake never oversubscribes the cores it is given, so the default suits the workflow;
+    # on a shared box set NUMBA_THREADING_LAYER=workqueue (the results are bitwise the same:
+    # tests/test_dem_contact.py). Numbers: field_contract.prefer_workqueue_threading_layer.
     p = argparse.ArgumentParser(prog="python -m sediment_stage",
                                 description="2D DEM sediment stage (paper Eqs. 12–21)")
     sub = p.add_subparsers(dest="cmd", required=True)
