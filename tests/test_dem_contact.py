@@ -160,9 +160,10 @@ print(json.dumps(dict(layer=numba.threading_layer(),
 
 
 def test_threading_layer_does_not_change_the_result():
-    """The stage CLIs run numba's workqueue layer (field_contract.
-    prefer_workqueue_threading_layer: 5.7x faster under load than OpenMP); the DEM splits its
-    loops into one block per thread whatever the layer, so the two layers give the same bits."""
+    """The fluid CLI runs numba's workqueue layer, the sediment CLI numba's default (OpenMP);
+    a user on a shared machine may switch the DEM to workqueue (5.7x faster there, 3.2x slower
+    on a quiet one: field_contract.prefer_workqueue_threading_layer). The DEM splits its loops
+    into one block per thread whatever the layer, so the two layers give the same bits."""
     import json
     import os
     import subprocess
