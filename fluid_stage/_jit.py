@@ -58,9 +58,30 @@ def _invalidate_stale_cache() -> None:
 _invalidate_stale_cache()
 
 
-# one definition for both stages: field_contract.prefer_workqueue_threading_layer (the reason
-# and the measurements are in its docstring)
-from field_contract import prefer_workqueue_threading_layer  # noqa: E402,F401
+def prefer_workqueue_threading_layer() -> str:
+    """Use numba's ``workqueue`` threading layer in a process that runs the fluid stage as a
+    program (its CLI and the SPH/flume benchmarks call it, nothing calls it on import), unless
+    NUMBA_THREADING_LAYER is set; return the layer chosen.
+
+    Why: with the default OpenMP layer a loaded machine (more runnable threads than cores, as on
+    a shared box) makes every parallel region wait for a descheduled worker; measured at 40k
+    particles, 2 threads, load ~7: 113 ms per step with omp vs 42-55 ms with workqueue.
+
+    The DEM does not use it: its two parallel regions per substep are short (~0.1 ms on the
+    3,351-grain bed of ``config/paper.yaml``, 2 threads, this 2-core machine), and the
+    workqueue's sleeping workers make it 3.2x slower on a quiet machine (2,780 steps/s against
+    9,000 with OpenMP), while next to one other 1-thread job OpenMP is 5.7x slower (670 against
+    3,850). Snakemake does not oversubscribe the cores it is given, so the sediment CLI keeps
+    numba's default; on a shared machine set NUMBA_THREADING_LAYER=workqueue.
+
+    The layer is process-wide and fixed at the first parallel launch; workqueue forbids nested
+    parallel launches (neither stage has any). The result does not depend on the layer: both
+    stages split their loops into the same blocks for a given thread count
+    (``tests/test_dem_contact.py``).
+    """
+    if "NUMBA_THREADING_LAYER" not in os.environ:
+        numba.config.THREADING_LAYER = "workqueue"
+    return numba.config.THREADING_LAYER
 
 
 def set_threads(n_threads: int | None) -> int:

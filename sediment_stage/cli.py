@@ -13,7 +13,7 @@ def main(argv=None):
     # on a machine shared with other jobs OpenMP's spinning workers cost 5.7x (670 vs 3,850).
     # Snakemake never oversubscribes the cores it is given, so the default suits the workflow;
     # on a shared box set NUMBA_THREADING_LAYER=workqueue (the results are bitwise the same:
-    # tests/test_dem_contact.py). Numbers: field_contract.prefer_workqueue_threading_layer.
+    # tests/test_dem_contact.py). Numbers: fluid_stage._jit.prefer_workqueue_threading_layer.
     p = argparse.ArgumentParser(prog="python -m sediment_stage",
                                 description="2D DEM sediment stage (paper Eqs. 12–21)")
     sub = p.add_subparsers(dest="cmd", required=True)

@@ -148,8 +148,7 @@ _LAYER_SCRIPT = r"""
 import json, sys
 import numpy as np, numba
 from sediment_stage import config
-from sediment_stage.bed import initial_packing
-from sediment_stage.bed import make_system
+from sediment_stage.bed import initial_packing, make_system
 cfg = config.validate({"bed": {"x1": 0.06, "thickness": 0.012, "seed": 5}})
 x, z, fixed, zb = initial_packing(cfg)
 s = make_system(cfg, x, z, fixed, zb, threads=2)
@@ -162,7 +161,7 @@ print(json.dumps(dict(layer=numba.threading_layer(),
 def test_threading_layer_does_not_change_the_result():
     """The fluid CLI runs numba's workqueue layer, the sediment CLI numba's default (OpenMP);
     a user on a shared machine may switch the DEM to workqueue (5.7x faster there, 3.2x slower
-    on a quiet one: field_contract.prefer_workqueue_threading_layer). The DEM splits its loops
+    on a quiet one: fluid_stage._jit.prefer_workqueue_threading_layer). The DEM splits its loops
     into one block per thread whatever the layer, so the two layers give the same bits."""
     import json
     import os
