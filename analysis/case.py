@@ -427,7 +427,11 @@ def _analyze_and_write(tmp, out_dir, case, opts, fluid, sed, fluid_path, sedimen
                    if S["vg_count"][j, i] > 0])
     if fluid is not None:
         F = analyze_fluid(fluid, case, opts)
-        fr = dict(reason=F["reason"], source=fluid.summary["source"])
+        fr = dict(reason=F["reason"], source=fluid.summary["source"],
+                  # a near-bed closure (fluid_stage/streaming_closure.py) puts the streaming
+                  # into the file: S1 then checks the closure, not the fluid solver
+                  streaming_closure=(fluid.ds.getncattr("streaming_closure")
+                                     if "streaming_closure" in fluid.ds.ncattrs() else "none"))
         if F["reason"] is None:
             a, b, nper = F["window"] if F["window"] is not None else (None, None, 0)
             cmp = F["comparison"]

@@ -7,6 +7,8 @@
   ``flume:`` section; ``validate-flume --case <name> --out <file.json>``: its validation.
 * ``analytic ...``: delegated to :func:`fluid_stage.analytic.cli_main` (linear standing-wave
   field file; written by the wave-flume work).
+* ``streaming-closure --in raw.nc --out closed.nc``: the near-bed Longuet-Higgins streaming
+  closure of a field file (:mod:`fluid_stage.streaming_closure`).
 * ``validate --what dambreak|hydrostatic --out <dir> [--threads N] [--dp DP]``: validation at
   resolution, writes ``<what>.json`` and ``<what>.png``.
 
@@ -43,6 +45,9 @@ def main(argv=None):
         from ._jit import prefer_workqueue_threading_layer
         prefer_workqueue_threading_layer()
     argv = list(sys.argv[1:] if argv is None else argv)
+    if argv and argv[0] == "streaming-closure":
+        from .streaming_closure import cli_main as closure_main
+        return closure_main(argv[1:])
     if argv and argv[0] == "analytic":
         from . import analytic  # lazily: written by the wave-flume work
         return analytic.cli_main(argv[1:])

@@ -132,7 +132,10 @@ def analyse(path, figure=None, partial=False) -> dict:
                converged_t1=t1, checker="partial (not checked)" if partial else "pass",
                tolerances=tol,
                wall_per_sim_s=float(A.get("wall_per_sim_s", float("nan"))),
-               n_particles=int(A.get("n_particles", 0)), threads=int(A.get("threads", 0)))
+               n_particles=int(A.get("n_particles", 0)), threads=int(A.get("threads", 0)),
+               # "none" for the solver's own field; else S1 below scores the near-bed closure
+               # (fluid_stage/streaming_closure.py), not what SPH resolves
+               streaming_closure=str(A.get("streaming_closure", "none")))
     gx = d["gauge_x"]
     th = d.get("history_time", d["time"])
     eh = d.get("eta_history", d["eta"])
@@ -295,9 +298,10 @@ def _figure(path, res, th, eh, gx, env, x, u_mean, rows, H, L, k, omega, h):
     amp = -0.375 * H * H * omega * k / math.sinh(k * h) ** 2
     reg = x <= 0.5 * L + 1e-9
     a.plot(x[reg] / L, 100 * amp * np.sin(2 * k * x[reg]), "k-", label="Longuet-Higgins edge")
+    who = "SPH" if res.get("streaming_closure", "none") == "none" else "SPH + near-bed closure"
     for iz in rows:
-        a.plot(x[reg] / L, 100 * u_mean[iz, reg], lw=0.8, label=f"SPH row {iz}")
-    a.set(xlabel="x / L", ylabel="mean u [cm/s]", title="near-bed steady streaming")
+        a.plot(x[reg] / L, 100 * u_mean[iz, reg], lw=0.8, label=f"{who}, row {iz}")
+    a.set(xlabel="x / L", ylabel="mean u [cm/s]", title=f"near-bed steady streaming ({who})")
     a.legend(fontsize=7)
     fig.suptitle(f"flume {res['case']}: dp={res['dp']} m, paddle {res['paddle_x']} m")
     fig.tight_layout()

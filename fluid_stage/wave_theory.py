@@ -373,6 +373,24 @@ def streaming_velocity_edge(x, H, k, omega, h):
     return -0.375 * H * H * omega * k / math.sinh(k * h) ** 2 * np.sin(2.0 * k * np.asarray(x))
 
 
+def streaming_velocity_edge_general(U_hat, dU_hat_dx, omega):
+    """Steady Eulerian streaming at the edge of a laminar Stokes layer under any free stream
+    ``U(x, t) = Re[U_hat(x) exp(i w t)]`` [m s-1] (REFERENCE §2, S1; boundary-layer theory):
+
+        u_s = -(3/(4w)) Re[(1 - i) conj(U_hat) dU_hat/dx].
+
+    Second-order streaming is a real bilinear, phase-free form in U_hat with one x-derivative,
+    so it is ``Re[A conj(U_hat) U_hat']/w`` for one complex A, fixed by its two classical limits:
+    a standing oscillation (U_hat = U0(x) real) gives -(3/(4w)) U0 U0' (Rayleigh 1884,
+    Longuet-Higgins 1953; :func:`streaming_velocity_edge`), a progressive wave
+    (U_hat = U0 exp(-ikx)) gives +(3/4) U0^2 k / w (the Eulerian part of Longuet-Higgins'
+    5/4 U0^2/c mass transport, the Stokes drift being the other 1/2). A partial standing wave
+    (reflection K_r < 1) carries both. tests/test_streaming_closure.py checks both limits.
+    """
+    q = np.conj(np.asarray(U_hat)) * np.asarray(dU_hat_dx)
+    return -0.75 / omega * (q.real + q.imag)
+
+
 def streaming_inner_profile(zeta):
     """Dimensionless steady Eulerian streaming inside the Stokes layer, f(zeta), zeta = z/delta.
 

@@ -40,11 +40,23 @@ def fluid_config(case):
     return fluid_stage_config(case)
 
 
-def fluid_path(case):
-    """The fluid-field file that drives `case`: produced by the fluid rule, or given (source=file)."""
+def fluid_raw_path(case):
+    """The fluid-field file the fluid source makes for `case` (the fluid rule), or the given one."""
     if FLUID["source"] == "file":
         return FLUID["files"][case]
     return f"results/fluid/{case}.nc"
+
+
+NBS = FLUID["near_bed_streaming"]
+NBS_PARAMS = {k: v for k, v in NBS.items() if k != "model"}
+
+
+def fluid_path(case):
+    """The fluid-field file that drives `case`'s sediment: the raw one, or its near-bed
+    streaming closure (rule streaming_closure) when fluid.near_bed_streaming.model is set."""
+    if NBS["model"] == "none":
+        return fluid_raw_path(case)
+    return f"results/fluid_closed/{case}-lh{short_hash(NBS_PARAMS)}.nc"
 
 
 def _check_fluid(case):
@@ -136,6 +148,7 @@ wildcard_constraints:
     case="|".join(CASES) if CASES else "none",
     sed="|".join(SETS),
     bed=r"bed-[0-9a-f]+",
+    nbs=r"[0-9a-f]+",
 
 
 def stage_config_file(stage, name, cfg, fmt="yaml"):
@@ -186,6 +199,23 @@ rule fluid:
     shell:
         "{PY} -m fluid_stage {params.cmd} --config {input.cfg} --case {wildcards.case} "
         "--out {output} --threads {threads} 2> {log}"
+
+
+rule streaming_closure:
+    # the wall model of the unresolved Stokes layer (fluid_stage/streaming_closure.py): seconds;
+    # a changed closure parameter reruns this, the sediment and the analysis, never the fluid
+    input:
+        lambda w: fluid_raw_path(w.case),
+    output:
+        "results/fluid_closed/{case}-lh{nbs}.nc",
+    params:
+        cfg=NBS_PARAMS,
+        src=FLUID_SRC,
+        args=" ".join(f"--{k.replace('_', '-')} {v}" for k, v in sorted(NBS_PARAMS.items())),
+    log:
+        "logs/fluid_closed/{case}-lh{nbs}.log",
+    shell:
+        "{PY} -m fluid_stage streaming-closure --in {input} --out {output} {params.args} 2> {log}"
 
 
 rule bed:

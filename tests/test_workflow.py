@@ -133,6 +133,27 @@ def test_tiny_end_to_end_and_sediment_change_does_not_rerun_fluid(workdir):
     counts = _job_counts(_snakemake(workdir, "-n", "--configfile", cfg4).stdout)
     assert counts.get("fluid") == 1 and counts.get("sediment") == 1, counts
 
+    # the near-bed streaming closure is its own rule on the cached fluid file: it runs, and the
+    # sediment and analysis after it, never the fluid; the metrics say the closure drove them
+    nb = json.loads(json.dumps(TINY))
+    nb["fluid"]["near_bed_streaming"] = {"model": "longuet_higgins", "band_dp": 1.0}
+    cfg5 = _write_cfg(workdir, nb, "closure.yaml")
+    r = _snakemake(workdir, "--configfile", cfg5)
+    assert r.returncode == 0, r.stdout[-4000:] + r.stderr[-4000:]
+    done = _job_counts(r.stdout + r.stderr)
+    assert "fluid" not in done and "bed" not in done, done
+    assert done.get("streaming_closure") == 1 and done.get("sediment") == 1, done
+    closed = list((res / "fluid_closed").glob("xie1-lh*.nc"))
+    assert len(closed) == 1
+    metrics = json.loads((res / "analysis/xie1/base/metrics.json").read_text())
+    assert metrics["fluid"]["streaming_closure"] == "longuet_higgins_edge"
+    # a changed closure parameter: closure, sediment, analysis again; still no fluid
+    nb["fluid"]["near_bed_streaming"]["band_dp"] = 1.5
+    counts = _job_counts(_snakemake(workdir, "-n", "--configfile",
+                                    _write_cfg(workdir, nb, "closure2.yaml")).stdout)
+    assert "fluid" not in counts and counts.get("streaming_closure") == 1, counts
+    assert counts.get("sediment") == 1 and counts.get("analysis_case") == 1, counts
+
 
 def _bad(workdir, over, expect):
     cfg = json.loads(json.dumps(TINY))

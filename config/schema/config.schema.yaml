@@ -50,6 +50,17 @@ properties:
         type: object
         default: {}
         description: "the analytic source's section (fluid_stage.analytic.ANALYTIC_SCHEMA), used when source = analytic"
+      near_bed_streaming:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: "near-bed streaming closure applied to the fluid file before it drives the sediment (fluid_stage/streaming_closure.py: the Longuet-Higgins drift of the unresolved Stokes layer, from the field's own oscillation); its own rule, so changing it reruns neither the fluid"
+        properties:
+          model: {enum: [none, longuet_higgins], default: none, description: "none: the field as the fluid source wrote it; longuet_higgins: the wall model"}
+          band_dp: {type: number, exclusiveMinimum: 0, default: 2.0, description: "height [particle spacings dp] above the bed where the field's period mean is replaced"}
+          taper_dp: {type: number, minimum: 0, default: 1.0, description: "cos^2 taper [dp] above the band"}
+          reference_height: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.1, description: "height [fraction of h] of the oscillatory velocity that drives the closure"}
+          smoothing_wavelengths: {type: number, minimum: 0, maximum: 0.25, default: 0.02, description: "Gaussian width [L] of the along-flume smoothing of that amplitude"}
   sediment:
     type: object
     additionalProperties: false

@@ -1,0 +1,141 @@
+"""Near-bed streaming closure (fluid_stage.streaming_closure) against boundary-layer theory.
+
+Known answers: REFERENCE §2 / S1, u_s = -(3/8) H^2 w k / sinh^2(kh) sin 2kx at the edge of the
+Stokes layer of a standing wave (Longuet-Higgins 1953), and +(3/4) U0^2 k / w for a progressive
+one (the Eulerian part of Longuet-Higgins' 5/4 U0^2/c). The closure is applied to the analytic
+source WITHOUT streaming, whose first harmonic is exact, so the closed file must carry the
+Longuet-Higgins streaming that the same source writes with ``streaming: longuet_higgins``.
+"""
+import json
+import math
+
+import netCDF4
+import numpy as np
+import pytest
+import yaml
+
+from field_contract import check_field_file
+from fluid_stage import streaming_closure as SC
+from fluid_stage import wave_theory as wt
+from fluid_stage.analytic import cli_main as analytic_main
+from fluid_stage.cli import main as fluid_main
+
+T, H, h = 1.17, 0.05, 0.30          # Xie test 1 (config/cases.yaml)
+
+
+def _analytic(tmp_path, streaming="none", name="raw.nc"):
+    cfg = tmp_path / f"{name}.yaml"
+    cfg.write_text(yaml.safe_dump({"analytic": {
+        "periods": 2, "frames_per_period": 40, "streaming": streaming,
+        "grid": {"dx": 0.01, "dz": 0.005, "z_max": 0.34}}}))
+    out = tmp_path / name
+    assert analytic_main(["--case", "xie1", "--out", str(out), "--config", str(cfg)]) == 0
+    return out
+
+
+def test_edge_streaming_general_form_has_both_classical_limits():
+    om = 2 * math.pi / T
+    k = wt.wavenumber(T, h)
+    x = np.linspace(0.0, 1.7, 200)
+    # standing: U_hat = U0 sin kx (real) -> -(3/(4w)) U0 U0' = REFERENCE S1 formula
+    U0 = H * om / math.sinh(k * h)
+    us = wt.streaming_velocity_edge_general(U0 * np.sin(k * x), U0 * k * np.cos(k * x), om)
+    np.testing.assert_allclose(us, wt.streaming_velocity_edge(x, H, k, om, h), rtol=0, atol=1e-15)
+    # progressive toward +x: U = U0 cos(kx - wt) = Re[U0 e^{-ikx} e^{iwt}] -> +(3/4) U0^2 k / w
+    Uh = U0 * np.exp(-1j * k * x)
+    us = wt.streaming_velocity_edge_general(Uh, -1j * k * Uh, om)
+    np.testing.assert_allclose(us, 0.75 * U0 ** 2 * k / om, rtol=1e-12)
+    # the phase origin does not matter (bilinear in U_hat and its conjugate)
+    us2 = wt.streaming_velocity_edge_general(Uh * np.exp(0.7j), -1j * k * Uh * np.exp(0.7j), om)
+    np.testing.assert_allclose(us2, us, rtol=1e-12)
+
+
+def test_closure_on_the_exact_standing_wave_gives_longuet_higgins(tmp_path):
+    raw = _analytic(tmp_path)
+    out = tmp_path / "closed.nc"
+    info = SC.apply_closure(raw, out, {"smoothing_wavelengths": 0.0, "band_dp": 2.0})
+    summ = check_field_file(out, require_cycle=True)
+    assert summ["nx"] > 100
+    k = wt.wavenumber(T, h)
+    om = 2 * math.pi / T
+    with netCDF4.Dataset(out) as ds, netCDF4.Dataset(raw) as dr:
+        x = ds["x"][:]
+        z = ds["z"][:]
+        um = ds["u_cycle"][:].mean(axis=0)
+        um_frames = ds["u"][:-1].mean(axis=0)          # 2 whole periods (the last repeats)
+        raw_u = dr["u"][:]
+        new_u = ds["u"][:]
+        assert ds.getncattr("streaming_closure") == SC.MODEL
+        assert json.loads(ds.getncattr("streaming_closure_params"))["band_dp"] == 2.0
+    theory = wt.streaming_velocity_edge(x, H, k, om, h)
+    delta = wt.stokes_layer_thickness(T)
+    dp = float(info["band_height"]) / 2.0
+    band = (z >= 3 * delta) & (z <= 2 * dp + 1e-9)
+    assert band.sum() >= 2
+    inner = x <= 0.5 * wt.wavelength(T, h)
+    # grid derivative of sin kx at dx = 1 cm: relative error ~ (k dx)^2/6 = 2e-5; float32 file
+    for iz in np.flatnonzero(band):
+        err = np.abs(um[iz, inner] - theory[inner] * wt.streaming_inner_profile(z[iz] / delta) / -0.75)
+        assert err.max() < 2e-3 * np.abs(theory).max(), (z[iz], err.max())
+    # the frames carry the same steady increment as the cycle
+    assert np.abs(um_frames[band] - um[band]).max() < 1e-3 * np.abs(theory).max()
+    # above band + taper the field is untouched
+    far = z > 3.01 * dp
+    assert np.array_equal(raw_u[:, far], new_u[:, far])
+    # the oscillation is untouched everywhere (the increment is steady)
+    osc = new_u - new_u.mean(axis=0)
+    osc_raw = raw_u - raw_u.mean(axis=0)
+    assert np.abs(osc - osc_raw).max() < 1e-6
+    assert info["u_edge_max"] == pytest.approx(np.abs(theory).max(), rel=2e-3)
+
+
+def test_increment_is_divergence_free_and_zero_at_the_bed():
+    k = wt.wavenumber(T, h)
+    x = np.arange(0, 2.0, 0.01)
+    z = np.arange(0, 0.33, 0.005)
+    phase = np.arange(20) / 20
+    U = 0.08 * (np.sin(k * x) + 0.05 * np.cos(k * x))          # partial standing wave
+    u_cycle = np.sin(2 * np.pi * phase)[:, None, None] * np.cosh(k * z)[None, :, None] * U
+    rng = np.random.default_rng(1)
+    u_cycle = u_cycle + 0.005 * rng.standard_normal((1, z.size, x.size))   # a steady "SPH" mean
+    du, dw, u_edge, info = SC.compute_increment(x, z, phase, u_cycle, None, T, h, 0.01, {})
+    # the discrete continuity the increment is built with (trapezoid in z): exact
+    div_c = 0.5 * (np.gradient(du, 0.01, axis=1)[1:] + np.gradient(du, 0.01, axis=1)[:-1]) \
+        + np.diff(dw, axis=0) / 0.005
+    assert np.abs(div_c).max() < 1e-12
+    assert np.all(dw[0] == 0)
+    # the new mean in the band: the SPH mean is gone, the edge streaming is there
+    new_mean = u_cycle.mean(axis=0) + du
+    assert np.abs(new_mean[0]).max() < 1e-12                     # no slip at the bed row
+    assert np.allclose(new_mean[2:5], u_edge[None, :], atol=1e-6 * np.abs(u_edge).max() + 1e-12)
+
+
+@pytest.mark.parametrize("key,val,word", [
+    ("band_dp", 0.0, "band_dp = 0.0"), ("taper_dp", -1, "taper_dp = -1"),
+    ("reference_height", 1.5, "reference_height = 1.5"), ("smoothing_wavelengths", "a", "= 'a'"),
+    ("bandwidth", 1.0, "'bandwidth' is not allowed"),
+])
+def test_bad_parameters_name_key_value_and_allowed(key, val, word):
+    with pytest.raises(SC.ClosureError) as e:
+        SC.validate_params({key: val})
+    assert word in str(e.value) and ("allowed" in str(e.value))
+
+
+def test_cli_refuses_foreign_and_closed_files_and_writes_nothing(tmp_path, capsys):
+    bad = tmp_path / "not.nc"
+    bad.write_text("x")
+    out = tmp_path / "o.nc"
+    assert fluid_main(["streaming-closure", "--in", str(bad), "--out", str(out)]) == 2
+    assert "not a NetCDF-4 file" in capsys.readouterr().err
+    assert fluid_main(["streaming-closure", "--in", str(tmp_path / "missing.nc"),
+                       "--out", str(out)]) == 2
+    assert not out.exists() and not (tmp_path / "o.nc.part").exists()
+    raw = _analytic(tmp_path)
+    assert fluid_main(["streaming-closure", "--in", str(raw), "--out", str(out),
+                       "--band-dp", "0"]) == 2
+    assert "band_dp = 0.0" in capsys.readouterr().err and not out.exists()
+    assert fluid_main(["streaming-closure", "--in", str(raw), "--out", str(out)]) == 0
+    again = tmp_path / "o2.nc"
+    assert fluid_main(["streaming-closure", "--in", str(out), "--out", str(again)]) == 2
+    assert "already carries the streaming closure" in capsys.readouterr().err
+    assert not again.exists()
