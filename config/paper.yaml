@@ -8,6 +8,9 @@ fluid:
   wcsph:
     dp: 0.01
     run: {spinup_periods: 8, stored_periods: 7, frames_per_period: 50}   # = config/flume/default.yaml
+  # the Longuet-Higgins drift of the 0.6-1 mm Stokes layer, which dp = 0.01 m cannot resolve, from the
+  # field's own oscillation (fluid_stage/streaming_closure.py; docs/flume.md): xie1 Zs,m -48 % without, -13 % with
+  near_bed_streaming: {model: longuet_higgins}
 sediment:
   config:
     grain: {diameter: 0.004, density: 2650.0, shape: sphere}
