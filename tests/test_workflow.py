@@ -186,6 +186,12 @@ def test_schema_violation_is_refused(workdir):
     _bad(workdir, {"threads.fluid": 0}, r"threads|fluid|minimum")
 
 
+def test_bad_streaming_closure_is_refused(workdir):
+    _bad(workdir, {"fluid.near_bed_streaming": {"model": "longuet_higgins", "band_dp": 0}},
+         r"band_dp|exclusiveMinimum|0 is less than or equal")
+    _bad(workdir, {"fluid.near_bed_streaming": {"model": "wall_function"}}, r"wall_function")
+
+
 def test_stage_config_violation_is_refused(workdir):
     _bad(workdir, {"sediment.config.grain.diameter": -0.004}, r"grain.diameter")
 
