@@ -122,9 +122,8 @@ def compute_increment(x, z, phase, u_cycle, ff_cycle, T, h, dp, params, nu=wt.KI
     z_ref = p["reference_height"] * h
     if not (z[0] <= z_ref <= z[-1]):
         raise ClosureError(f"reference height {z_ref} m outside the grid z [{z[0]}, {z[-1]}] m")
-    ph = np.asarray(phase, float)
-    e = np.exp(-2j * math.pi * ph)[:, None, None]
-    U_all = 2.0 * np.mean(np.asarray(u_cycle, float) * e, axis=0)         # (z, x), complex
+    from .flume_validation import first_harmonic
+    U_all = first_harmonic(np.asarray(phase, float) * T, np.asarray(u_cycle, float), omega)
     iz = int(np.searchsorted(z, z_ref))
     iz = min(max(iz, 1), z.size - 1)
     wz = (z_ref - z[iz - 1]) / (z[iz] - z[iz - 1])
