@@ -155,7 +155,7 @@ def compute_increment(x, z, phase, u_cycle, ff_cycle, T, h, dp, params, nu=wt.KI
     dz = np.diff(z)
     dw[1:] = -np.cumsum(0.5 * (ddx[1:] + ddx[:-1]) * dz[:, None], axis=0)
     dw[~wet] = 0.0
-    # the LH standing-wave edge value for the same amplitude (the report's yardstick)
+    # what the log line and the file's streaming_closure_info report
     i_band = b > 0.999
     info = dict(model=MODEL, params=p, k=k, L=L, delta=delta, z_ref=z_ref,
                 band_height=z_band, taper_height=z_taper, n_band_rows=int(np.count_nonzero(i_band)),
