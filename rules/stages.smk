@@ -257,8 +257,10 @@ rule sediment:
         "benchmarks_out/sediment/{case}/{sed}.tsv"
     threads: THREADS["sediment"]
     shell:
+        # --resume-auto: a killed job restarts from its last checkpoint (every
+        # output.checkpoint_interval wall seconds) if configuration and inputs are the same
         "{PY} -m sediment_stage run --config {input.cfg} --fluid {input.fluid} --bed {input.bed} "
-        "--out {output} --threads {params.threads} 2> {log}"
+        "--out {output} --threads {params.threads} --resume-auto 2> {log}"
 
 
 rule analysis_case:

@@ -27,7 +27,13 @@ def main(argv=None):
     r.add_argument("--bed", required=True)
     r.add_argument("--out", required=True)
     r.add_argument("--threads", type=int, default=1)
-    r.add_argument("--resume", action="store_true")
+    rg = r.add_mutually_exclusive_group()
+    rg.add_argument("--resume", action="store_true",
+                    help="continue from <out>.checkpoint.npz (error if it was made with another "
+                         "configuration or other input files)")
+    rg.add_argument("--resume-auto", action="store_true",
+                    help="continue from a matching checkpoint, else discard it (warning) and "
+                         "start from the beginning (the workflow's choice)")
     v = sub.add_parser("validate-bedload", help="bed load in a periodic channel vs MPM")
     v.add_argument("--out", default="results/validation/bedload.json")
     v.add_argument("--threads", type=int, default=1)
@@ -47,7 +53,8 @@ def main(argv=None):
             prepare_bed(load(a.config), a.out, a.threads)
         elif a.cmd == "run":
             from .run import run
-            run(load(a.config), a.fluid, a.bed, a.out, a.threads, a.resume)
+            run(load(a.config), a.fluid, a.bed, a.out, a.threads,
+                "auto" if a.resume_auto else a.resume)
         else:
             from .validation import main as vmain
             vmain(a.out, a.threads, a.quick, tuple(a.sample_height), a.solid_fraction_max)

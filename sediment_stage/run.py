@@ -4,8 +4,12 @@ The time loop returns to Python only at fluid-frame boundaries, diagnostics/snap
 for progress: all DEM substeps between two fluid frames run in one compiled ``advance`` call.
 Checkpoints (``<out>.checkpoint.npz``, written atomically next to ``<out>.part``) hold the full
 state (positions, both velocity buffers, Verlet table with the tangential springs, bed surface,
-diagnostics accumulators, step counter); ``--resume`` continues from it and gives the result of
-an uninterrupted run.
+diagnostics accumulators, step counter) and two hashes: of the run's configuration and of its
+inputs' provenance (the fluid and bed files). ``--resume`` continues from it and gives the result of
+an uninterrupted run; a checkpoint whose hashes differ is refused. ``--resume-auto`` (what the
+workflow's sediment rule passes, so a killed 60 T job restarts from its last checkpoint) resumes
+from a matching checkpoint and otherwise discards the stale one with a warning saying why and
+starts from the beginning.
 """
 from __future__ import annotations
 
@@ -82,6 +86,14 @@ def build_run_system(cfg, bedd, threads=1):
 
 
 def run(cfg, fluid_path, bed_path, out, threads=1, resume=False):
+    """Run the DEM forced by ``fluid_path`` from the bed ``bed_path``, writing ``out``.
+
+    ``resume``: False (start from the beginning), True (continue from ``<out>.checkpoint.npz``;
+    a checkpoint of another configuration or other inputs is an error) or ``"auto"`` (continue
+    from a matching checkpoint, otherwise discard it with a warning and start over).
+    """
+    if resume not in (False, True, "auto"):
+        raise ConfigError(f"resume = {resume!r}; allowed: False, True, 'auto'")
     out = Path(out)
     g, fl, o = cfg["grain"], cfg["fluid"], cfg["output"]
     # --- all input checks before any compute or write
@@ -103,6 +115,7 @@ def run(cfg, fluid_path, bed_path, out, threads=1, resume=False):
     s.t_start = t_begin
     ckpt = out.with_name(out.name + ".checkpoint.npz")
     chash = _config_hash(cfg)
+    ihash = _inputs_hash(fluid_path, bed_path)
     sm = src.summary
     attrs = {k: sm[k] for k in ("wave_T", "wave_H", "wave_h", "wave_L", "wave_k")}
     attrs.update(case=str(sm["case"]), grain_diameter=g["diameter"], grain_density=g["density"],
@@ -119,15 +132,26 @@ def run(cfg, fluid_path, bed_path, out, threads=1, resume=False):
     attrs.update(cfgmod_provenance(cfg, fluid_path, bed_path))
     k_snap = k_diag = 0
     resumed = False
-    if resume and ckpt.exists() and out.with_name(out.name + ".part").exists():
+    part = out.with_name(out.name + ".part")
+    st = None
+    if resume and ckpt.exists() and part.exists():
         st = dict(np.load(ckpt, allow_pickle=False))
-        if str(st["config_hash"]) != chash:
-            raise ConfigError(f"--resume: checkpoint {ckpt} was made with another configuration")
+        stale = _checkpoint_mismatch(st, chash, ihash)
+        if stale and resume == "auto":
+            log.warning("resume: discarding checkpoint %s (made with %s); starting from the "
+                        "beginning", ckpt, stale)
+            ckpt.unlink()
+            part.unlink()
+            st = None
+        elif stale:
+            raise ConfigError(f"--resume: checkpoint {ckpt} was made with {stale}; remove it "
+                              f"and {part.name} to start over, or rerun with --resume-auto")
+    if st is not None:
         s.load_state(st)
         k_snap, k_diag = int(st["k_snap"]), int(st["k_diag"])
         resumed = True
         log.info("resumed from %s at step %d (t = %.6g s)", ckpt, s.step, s.time)
-    elif resume:
+    elif resume is True:
         log.warning("--resume: no checkpoint %s; starting from the beginning", ckpt)
     writer = SedimentWriter(out, s.n, s.diameter, 1 - s.free, o["sections"], attrs,
                             resume=resumed)
@@ -158,7 +182,7 @@ def run(cfg, fluid_path, bed_path, out, threads=1, resume=False):
                 now = time.time()
                 if now - last_ckpt >= o["checkpoint_interval"] and s.step < n_total:
                     writer.sync()
-                    _write_checkpoint(ckpt, s, k_snap, k_diag, chash)
+                    _write_checkpoint(ckpt, s, k_snap, k_diag, chash, ihash)
                     last_ckpt = now
             now = time.time()
             if now - last_log >= o["progress_interval"]:
@@ -192,8 +216,27 @@ def cfgmod_provenance(cfg, fluid_path, bed_path):
         inputs={"fluid": read_provenance(fluid_path), "bed": read_provenance(bed_path)})
 
 
-def _write_checkpoint(path, s, k_snap, k_diag, chash):
+def _inputs_hash(fluid_path, bed_path):
+    """Hash of the input files' provenance (stage, config, commit, creation time; not the path):
+    a checkpoint is only resumed against the very fluid and bed files it was made from."""
+    prov = [{k: v for k, v in read_provenance(p).items() if k != "path"}
+            for p in (fluid_path, bed_path)]
+    return hashlib.sha256(json.dumps(prov, sort_keys=True, default=str).encode()).hexdigest()[:16]
+
+
+def _checkpoint_mismatch(st, chash, ihash):
+    """Why a checkpoint cannot be resumed (a phrase), or '' when it can."""
+    if str(st["config_hash"]) != chash:
+        return "another configuration"
+    if "inputs_hash" not in st:
+        return "inputs it does not record (an older checkpoint)"
+    if str(st["inputs_hash"]) != ihash:
+        return "other fluid or bed files"
+    return ""
+
+
+def _write_checkpoint(path, s, k_snap, k_diag, chash, ihash):
     st = s.state_dict()
     tmp = path.with_name(path.name + ".tmp.npz")
-    np.savez(tmp, k_snap=k_snap, k_diag=k_diag, config_hash=chash, **st)
+    np.savez(tmp, k_snap=k_snap, k_diag=k_diag, config_hash=chash, inputs_hash=ihash, **st)
     os.replace(tmp, path)

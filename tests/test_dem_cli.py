@@ -97,6 +97,71 @@ def test_resume_equals_uninterrupted(files, monkeypatch):
             assert np.allclose(a[v][:], b[v][:], rtol=1e-6, atol=1e-12), v
 
 
+def _kill_after_checkpoint(files, cfg, out, monkeypatch):
+    """Run until the 4th snapshot and die there (a checkpoint exists: interval 1e-9 s)."""
+    calls = {"n": 0}
+    orig = io.SedimentWriter.snapshot
+
+    def dying(self, k, t, s):
+        calls["n"] += 1
+        if calls["n"] == 4:
+            raise KeyboardInterrupt("killed")
+        return orig(self, k, t, s)
+
+    monkeypatch.setattr(io.SedimentWriter, "snapshot", dying)
+    with pytest.raises(KeyboardInterrupt):
+        runmod.run(cfg, files / "fluid.nc", files / "bed.nc", out)
+    monkeypatch.setattr(io.SedimentWriter, "snapshot", orig)
+    assert not out.exists()
+    assert out.with_name(out.name + ".checkpoint.npz").exists()
+
+
+def test_resume_refuses_a_checkpoint_of_other_inputs_and_auto_starts_over(files, tmp_path,
+                                                                          monkeypatch, caplog):
+    """A checkpoint is resumed only against the configuration and the very input files it was
+    made from: strict --resume refuses another fluid file; --resume-auto (the workflow rule's
+    choice) discards the stale checkpoint with a warning and gives the uninterrupted result."""
+    cfg = config.validate(RUN)
+    ref = tmp_path / "ref.nc"
+    runmod.run(cfg, files / "fluid.nc", files / "bed.nc", ref)
+    out = tmp_path / "res.nc"
+    _kill_after_checkpoint(files, cfg, out, monkeypatch)
+    # a new fluid file with the same content: other provenance (creation time), so other inputs
+    fluid2 = tmp_path / "fluid2.nc"
+    uniform_field(fluid2, U=0.25, x=(-0.01, 0.1), z=(-0.02, 0.05), t1=1.0)
+    with netCDF4.Dataset(fluid2, "a") as ds:
+        ds.created = "2000-01-01T00:00:00+00:00"
+    with pytest.raises(ConfigError, match="other fluid or bed files"):
+        runmod.run(cfg, fluid2, files / "bed.nc", out, resume=True)
+    assert (tmp_path / "res.nc.checkpoint.npz").exists()        # refused: nothing touched
+    # another configuration: refused too
+    other = config.validate({**RUN, "contact": {"friction": 0.3}})
+    with pytest.raises(ConfigError, match="another configuration"):
+        runmod.run(other, files / "fluid.nc", files / "bed.nc", out, resume=True)
+    caplog.set_level("WARNING", logger="sediment_stage")
+    runmod.run(cfg, fluid2, files / "bed.nc", out, resume="auto")
+    assert "discarding checkpoint" in caplog.text and "other fluid or bed files" in caplog.text
+    assert not (tmp_path / "res.nc.checkpoint.npz").exists()
+    with netCDF4.Dataset(ref) as a, netCDF4.Dataset(out) as b:
+        assert a["time"].shape == b["time"].shape
+        assert np.allclose(a["x"][:], b["x"][:], rtol=1e-6, atol=1e-12)
+
+
+def test_resume_auto_continues_a_matching_checkpoint(files, tmp_path, monkeypatch, caplog):
+    cfg = config.validate(RUN)
+    ref = tmp_path / "ref.nc"
+    runmod.run(cfg, files / "fluid.nc", files / "bed.nc", ref)
+    out = tmp_path / "res.nc"
+    _kill_after_checkpoint(files, cfg, out, monkeypatch)
+    caplog.set_level("INFO", logger="sediment_stage")
+    runmod.run(cfg, files / "fluid.nc", files / "bed.nc", out, resume="auto")
+    assert "resumed from" in caplog.text and "discarding" not in caplog.text
+    with netCDF4.Dataset(ref) as a, netCDF4.Dataset(out) as b:
+        for v in ("time", "x", "u", "flux"):
+            assert a[v].shape == b[v].shape, v
+            assert np.allclose(a[v][:], b[v][:], rtol=1e-6, atol=1e-12), v
+
+
 def _expect_error(files, tmp_path, match, cfg_over=None, fluid=None, bed=None):
     cfg = {k: dict(v) for k, v in RUN.items()}
     for k, v in (cfg_over or {}).items():
