@@ -13,7 +13,9 @@ import pytest
 import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
-WORKFLOW_CONFIGS = ["config.yaml", "paper.yaml", "sweep.yaml"]
+# every workflow config shipped in config/ (cases.yaml is the case table the others name)
+WORKFLOW_CONFIGS = sorted(p.name for p in (ROOT / "config").glob("*.yaml") if p.name != "cases.yaml")
+assert {"config.yaml", "paper.yaml", "sweep.yaml"} <= set(WORKFLOW_CONFIGS)
 
 TINY = {
     "cases": ["xie1"],
