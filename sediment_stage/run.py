@@ -163,6 +163,7 @@ def run(cfg, fluid_path, bed_path, out, threads=1, resume=False):
             k_snap += 1
         wall0 = time.time()
         last_log = last_ckpt = wall0
+        last_maxov = 0.0
         step0 = s.step
         while s.step < n_total:
             nxt = min((s.step // snap_every + 1) * snap_every,
@@ -173,6 +174,8 @@ def run(cfg, fluid_path, bed_path, out, threads=1, resume=False):
             if fz["enabled"] and s.step % freeze_every == 0 and s.step < n_total:
                 s.update_frozen(fz["depth"], fz["thaw_depth"], fz["speed"])
             if s.step % diag_every == 0 or s.step == n_total:
+                # the progress line reports the last completed interval (reset just below)
+                last_maxov = float(np.max(s.maxov)) if s.n else 0.0
                 writer.diagnostics(k_diag, s.time, s, bed_length)
                 k_diag += 1
                 s.reset_diagnostics()
@@ -192,7 +195,8 @@ def run(cfg, fluid_path, bed_path, out, threads=1, resume=False):
                 log.info("step %d, t %.5g/%.5g s, dt %.3g s, wall %.1f s, ETA %.1f s, max overlap "
                          "%.3g D, KE %.3g J, frozen %d/%d", s.step, s.time,
                          t_begin + n_total * dt, dt, now - wall0, eta,
-                         float(np.max(s.maxov)) / g["diameter"], s.kinetic_energy(),
+                         max(last_maxov, float(np.max(s.maxov))) / g["diameter"],
+                         s.kinetic_energy(),
                          int(s.frozen.sum()), int(s.free0.sum()))
         ok = True
     finally:

@@ -223,3 +223,14 @@ def test_cli_bad_config_exits_with_one_line(files, tmp_path):
     assert r.stderr.strip().startswith("error: config key grain.diameter = 0")
     assert len(r.stderr.strip().splitlines()) == 1
     assert not (tmp_path / "b.nc").exists()
+
+
+def test_progress_line_reports_the_overlap_of_resting_grains(files, tmp_path, caplog):
+    """The progress line's max overlap is that of the last diagnostic interval: a bed resting
+    under gravity always overlaps a little (it read 0 D when taken after the interval's reset)."""
+    import re
+    cfg = config.validate({**RUN, "output": {**RUN["output"], "progress_interval": 1e-9}})
+    caplog.set_level("INFO", logger="sediment_stage")
+    runmod.run(cfg, files / "fluid.nc", files / "bed.nc", tmp_path / "p.nc")
+    ov = [float(v) for v in re.findall(r"max overlap ([0-9.eE+-]+) D", caplog.text)]
+    assert ov and min(ov) > 0.0 and max(ov) < 0.05        # 0.05 D: the health guard's limit
