@@ -69,34 +69,6 @@ def test_run_cli_writes_trajectory_file(files):
     assert not (files / "sed.nc.checkpoint.npz").exists()
 
 
-def test_resume_equals_uninterrupted(files, monkeypatch):
-    cfg = config.validate(RUN)
-    ref = files / "ref.nc"
-    runmod.run(cfg, files / "fluid.nc", files / "bed.nc", ref)
-    out = files / "res.nc"
-    calls = {"n": 0}
-    orig = io.SedimentWriter.snapshot
-
-    def dying(self, k, t, s):
-        calls["n"] += 1
-        if calls["n"] == 4:
-            raise KeyboardInterrupt("killed")
-        return orig(self, k, t, s)
-
-    monkeypatch.setattr(io.SedimentWriter, "snapshot", dying)
-    with pytest.raises(KeyboardInterrupt):
-        runmod.run(cfg, files / "fluid.nc", files / "bed.nc", out)
-    monkeypatch.setattr(io.SedimentWriter, "snapshot", orig)
-    assert not out.exists()
-    assert (files / "res.nc.checkpoint.npz").exists()
-    runmod.run(cfg, files / "fluid.nc", files / "bed.nc", out, resume=True)
-    with netCDF4.Dataset(ref) as a, netCDF4.Dataset(out) as b:
-        for v in ("time", "x", "z", "u", "w", "omega", "kinetic_energy", "flux",
-                  "transport_rate"):
-            assert a[v].shape == b[v].shape, v
-            assert np.allclose(a[v][:], b[v][:], rtol=1e-6, atol=1e-12), v
-
-
 def _kill_after_checkpoint(files, cfg, out, monkeypatch):
     """Run until the 4th snapshot and die there (a checkpoint exists: interval 1e-9 s)."""
     calls = {"n": 0}
@@ -114,6 +86,20 @@ def _kill_after_checkpoint(files, cfg, out, monkeypatch):
     monkeypatch.setattr(io.SedimentWriter, "snapshot", orig)
     assert not out.exists()
     assert out.with_name(out.name + ".checkpoint.npz").exists()
+
+
+def test_resume_equals_uninterrupted(files, monkeypatch):
+    cfg = config.validate(RUN)
+    ref = files / "ref.nc"
+    runmod.run(cfg, files / "fluid.nc", files / "bed.nc", ref)
+    out = files / "res.nc"
+    _kill_after_checkpoint(files, cfg, out, monkeypatch)
+    runmod.run(cfg, files / "fluid.nc", files / "bed.nc", out, resume=True)
+    with netCDF4.Dataset(ref) as a, netCDF4.Dataset(out) as b:
+        for v in ("time", "x", "z", "u", "w", "omega", "kinetic_energy", "flux",
+                  "transport_rate"):
+            assert a[v].shape == b[v].shape, v
+            assert np.allclose(a[v][:], b[v][:], rtol=1e-6, atol=1e-12), v
 
 
 def test_resume_refuses_a_checkpoint_of_other_inputs_and_auto_starts_over(files, tmp_path,
