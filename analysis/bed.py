@@ -46,6 +46,12 @@ and maxima (half-periods). Expected λ_b = L/2 (REFERENCE X4).
 **Power law (paper Fig. 10)** — Zs/H = a (t'/T)^b fitted by least squares in log–log space over the
 snapshots with t'/T ≥ ``fit_start_periods`` and Zs > 0, where t' = t − t_0 is the time since the
 sediment run started.
+
+**Equilibrium depth S_eq (REFERENCE §3, time development)** — Zs/H = s_eq (1 − e^(−t'/T_s))
+fitted to the same period-averaged Zs(t) (:func:`saturation_fit`). Xie's Zs,m (X2) and the Xie
+formula (X1) are *equilibrium* depths, while the paper's runs, and ours, stop at 60 T. S_eq is
+reported only when the record fixes it (T_s ≤ half the record); otherwise the run is still in its
+growth phase, S_eq is "not identified" and Zs,m is a lower bound on it.
 """
 from __future__ import annotations
 
@@ -300,3 +306,70 @@ def power_law_fit(t_over_T, zs_over_H, t_min=1.0):
     ss_tot = float(np.sum((ly - ly.mean()) ** 2))
     return dict(a=float(np.exp(la)), b=float(b), r2=(1 - ss_res / ss_tot) if ss_tot > 0 else 1.0,
                 n=int(sel.sum()))
+
+
+def saturation_fit(t_over_T, zs_over_H, t_min=1.0, identified_fraction=0.5):
+    """Fit Zs/H = s_eq (1 - exp(-t/tau)) to the scour history (t and tau in periods).
+
+    REFERENCE §3, "Time development": S(t) = S_eq (1 - e^(-t/T_s)) is the usual form, no time scale
+    is known for a vertical wall, and DEM runs of tens of periods are far from equilibrium, so
+    S_eq and T_s are fitted, never assumed. Xie's Zs,m (X2) are equilibrium depths; a run's Zs,m
+    at 60 T is a lower bound on its own S_eq.
+
+    Method: for a trial tau the best s_eq is linear least squares (s_eq = <f y>/<f f>, f = 1 -
+    e^(-t/tau)); tau is scanned on a log grid from 0.01 to 100 times the last fitted t and refined
+    by golden-section search on the residual. Points with t < ``t_min`` are left out (the bed's
+    first-period swelling), as for :func:`power_law_fit`.
+
+    **Identified** only when tau <= ``identified_fraction`` * t_max (default 1/2: the run has
+    reached at least 1 - e^-2 = 86 % of the fitted S_eq, so the extrapolation is at most 1.16x).
+    Otherwise the run is still in its growth phase, the data fix mainly the initial slope
+    s_eq/tau, and ``s_eq``/``tau`` are None with the reason; the best-fitting values are kept as
+    ``s_eq_fit``/``tau_fit`` for the record, not as results.
+
+    Returns dict(s_eq, tau, s_eq_fit, tau_fit, r2, n, t_max, identified, reason) or None when
+    fewer than 4 points of positive scour remain.
+    """
+    t = np.asarray(t_over_T, float)
+    y = np.asarray(zs_over_H, float)
+    sel = np.isfinite(t) & np.isfinite(y) & (t >= t_min) & (t > 0)
+    t, y = t[sel], y[sel]
+    if t.size < 4 or not np.any(y > 0):
+        return None
+    t_max = float(t.max())
+
+    def fit_at(log_tau):
+        f = -np.expm1(-t / math.exp(log_tau))
+        s = float(np.dot(f, y) / np.dot(f, f))
+        return s, float(np.sum((y - s * f) ** 2))
+
+    lo, hi = math.log(0.01 * t_max), math.log(100.0 * t_max)
+    grid = np.linspace(lo, hi, 241)
+    res = np.array([fit_at(g)[1] for g in grid])
+    k = int(np.argmin(res))
+    a, b = grid[max(k - 1, 0)], grid[min(k + 1, grid.size - 1)]
+    g = (math.sqrt(5.0) - 1.0) / 2.0                         # golden-section refinement
+    c, d = b - g * (b - a), a + g * (b - a)
+    for _ in range(60):
+        if fit_at(c)[1] < fit_at(d)[1]:
+            b, d = d, c
+            c = b - g * (b - a)
+        else:
+            a, c = c, d
+            d = a + g * (b - a)
+    log_tau = 0.5 * (a + b)
+    s_eq, ss_res = fit_at(log_tau)
+    tau = math.exp(log_tau)
+    ss_tot = float(np.sum((y - y.mean()) ** 2))
+    out = dict(s_eq_fit=s_eq, tau_fit=tau, r2=(1 - ss_res / ss_tot) if ss_tot > 0 else 1.0,
+               n=int(t.size), t_max=t_max, identified_fraction=identified_fraction)
+    if k == grid.size - 1 or tau > identified_fraction * t_max:
+        out.update(s_eq=None, tau=None, identified=False,
+                   reason=(f"still growing: the fitted time scale {tau:.3g} T exceeds "
+                           f"{identified_fraction:g} x the {t_max:.3g} T fitted, so S_eq is an "
+                           "extrapolation the data do not fix (Zs,m is a lower bound)"))
+    elif s_eq <= 0:
+        out.update(s_eq=None, tau=None, identified=False, reason="no net scour")
+    else:
+        out.update(s_eq=s_eq, tau=tau, identified=True, reason=None)
+    return out

@@ -169,6 +169,7 @@ def analyze_sediment(sed, case, opts):
     t_rel = (t - t_start) / T
     fit = bed.power_law_fit(t_rel, zs_pm / H, opts["fit_start_periods"])
     fit_inst = bed.power_law_fit(t_rel, zs / H, opts["fit_start_periods"])
+    saturation = bed.saturation_fit(t_rel, zs_pm / H, opts["fit_start_periods"])
     cyc = np.asarray(loads) if loads else np.zeros((0, 4))
     ph = np.asarray(load_phase)
     kb = np.minimum((ph * n_ph).astype(int), n_ph - 1) if ph.size else np.zeros(0, int)
@@ -192,7 +193,7 @@ def analyze_sediment(sed, case, opts):
     return dict(
         analyzer=an, grid=g, D=D, t=t, t_rel=t_rel, x_bins=x_bins, zb=zb, zb_raw=zb_raw,
         zb_final=zb_final, erosion_final=erosion_final, zs=zs, x_zs=xzs, zs_m=zs_m, zs_pm=zs_pm,
-        x_zs_pm=xzs_pm, fit_inst=fit_inst, scour_window_x=(x_lo, x_hi),
+        x_zs_pm=xzs_pm, fit_inst=fit_inst, saturation=saturation, scour_window_x=(x_lo, x_hi),
         zs_max_time=float(np.nanmax(zs_pm)) if np.isfinite(zs_pm).any() else math.nan,
         zs_reason=None if math.isfinite(zs_m) else (
             f"no bed bin in the scour window [{w0 * L:.3g}, {w1 * L:.3g}] m (bed bins reach x = "
@@ -387,6 +388,11 @@ def _analyze_and_write(tmp, out_dir, case, opts, fluid, sed, fluid_path, sedimen
             power_law=fit, power_law_instantaneous=S["fit_inst"],
             power_law_definition=("Zs/H = a ((t - t_start)/T)^b, least squares in log-log, on the "
                                   "period-averaged Zs(t); _instantaneous: on the per-snapshot Zs(t)"),
+            saturation=S["saturation"],
+            S_eq=_f(S["saturation"]["s_eq"] * H) if (S["saturation"] or {}).get("s_eq") else None,
+            saturation_definition=("Zs/H = s_eq (1 - exp(-(t - t_start)/(tau T))) on the "
+                                   "period-averaged Zs(t) (REFERENCE §3 time development); S_eq = "
+                                   "s_eq H only when identified (tau <= half the fitted record)"),
             relative_error_vs_measured=_f(S["zs_m"] / meas - 1) if meas and math.isfinite(S["zs_m"]) else None,
             relative_error_vs_xie_formula=_f(S["zs_m"] / wave["xie_formula_Zs_m"] - 1),
         )
@@ -499,7 +505,7 @@ def _analyze_and_write(tmp, out_dir, case, opts, fluid, sed, fluid_path, sedimen
                 else None)], figdir / "fig09"))
             drawn("fig10", figures.fig10_scour_development([dict(
                 name=case["name"], t_over_T=S["t_rel"], zs_over_H=S["zs_pm"] / H, fit=S["fit"],
-                zs_inst_over_H=S["zs"] / H)],
+                zs_inst_over_H=S["zs"] / H, saturation=S["saturation"])],
                 figdir / "fig10"))
             last = S["keep"][S["t"].size - 1]
             win = (opts["scour_window"][0] * L, opts["scour_window"][1] * L)

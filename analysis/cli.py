@@ -10,6 +10,9 @@ Commands (inputs and outputs explicit, for Snakemake ``shell:`` rules):
 * ``animate`` --case-json J --sediment S.nc --out cycle.gif [--options-json O]
 * ``bedflux`` --inputs R.json|R.csv ... --out-dir DIR [--figure-formats png,pdf]   (paper Fig. 6)
 * ``synthetic`` --case-json J --out-dir DIR   (known-answer fluid/bed/sediment files, for smoke runs)
+* ``scour-fit`` --scour-time DIR/scour_time.csv ... [--fit-start-periods 2] [--out fits.json]
+  (the power law and the equilibrium fit of Zs(t) again, from the CSVs ``case`` wrote: for runs
+  whose sediment files are gone)
 
 J and O are a JSON object or a path to a JSON file. Every input is checked before anything is
 computed or written; a bad one ends the command with one line ``analysis: error: ...`` (exit 2).
@@ -65,7 +68,37 @@ def _parser():
     s.add_argument("--case-json", required=True)
     s.add_argument("--out-dir", required=True)
     s.add_argument("--periods", type=float, default=4.0)
+    f = sub.add_parser("scour-fit", help="power law and equilibrium fit from scour_time.csv files")
+    f.add_argument("--scour-time", nargs="+", required=True, help="scour_time.csv files of `case`")
+    f.add_argument("--fit-start-periods", type=float, default=2.0)
+    f.add_argument("--out", help="JSON file (default: stdout)")
     return p
+
+
+def cmd_scour_fit(args):
+    import csv
+    from . import bed
+    out = {}
+    for path in args.scour_time:
+        p = Path(path)
+        if not p.exists():
+            raise AnalysisInputError(f"scour-fit: {p}: does not exist")
+        with open(p) as fh:
+            rows = list(csv.DictReader(fh))
+        need = ("t_over_T", "Zs_period_mean_over_H")
+        if not rows or any(k not in rows[0] for k in need):
+            raise AnalysisInputError(f"scour-fit: {p}: not a scour_time.csv of `analysis case` "
+                                     f"(needs columns {list(need)})")
+        t = [float(r["t_over_T"]) for r in rows]
+        y = [float(r["Zs_period_mean_over_H"]) if r["Zs_period_mean_over_H"] not in ("", "nan")
+             else float("nan") for r in rows]
+        out[str(p)] = dict(power_law=bed.power_law_fit(t, y, args.fit_start_periods),
+                           saturation=bed.saturation_fit(t, y, args.fit_start_periods),
+                           final_Zs_period_mean_over_H=y[-1])
+    text = json.dumps(out, indent=1)
+    if args.out:
+        Path(args.out).write_text(text + "\n")
+    print(text)
 
 
 def _set_formats(args, what):
@@ -177,7 +210,7 @@ def cmd_synthetic(args):
 
 
 COMMANDS = {"case": cmd_case, "table": cmd_table, "export-paraview": cmd_export, "animate": cmd_animate,
-            "bedflux": cmd_bedflux, "synthetic": cmd_synthetic}
+            "bedflux": cmd_bedflux, "synthetic": cmd_synthetic, "scour-fit": cmd_scour_fit}
 
 
 def main(argv=None):

@@ -149,7 +149,8 @@ def fig09_max_scour(points, stem, depth=0.30):
 
 def fig10_scour_development(series, stem):
     """``series``: list of dict(name, t_over_T, zs_over_H (period-averaged), fit=dict(a, b) or None,
-    zs_inst_over_H (per snapshot, optional))."""
+    zs_inst_over_H (per snapshot, optional), saturation (:func:`analysis.bed.saturation_fit`,
+    optional: drawn dashed, labelled "not identified" when the record is still growing))."""
     fig, ax = plt.subplots(figsize=(6, 4))
     for s in series:
         line, = ax.plot(s["t_over_T"], s["zs_over_H"], "o-", ms=2, lw=0.8, label=f"{s['name']} (period mean)")
@@ -160,6 +161,13 @@ def fig10_scour_development(series, stem):
             f = s["fit"]
             ax.plot(tt, f["a"] * tt ** f["b"], "-", color=line.get_color(),
                     label=f"{f['a']:.3g} (t/T)^{f['b']:.2f}")
+        sat = s.get("saturation")
+        if sat:
+            tt = np.linspace(0.0, np.nanmax(s["t_over_T"]), 100)
+            state = (f"S_eq/H = {sat['s_eq']:.3g}, T_s = {sat['tau']:.3g} T" if sat["identified"]
+                     else f"S_eq not identified (T_s fit {sat['tau_fit']:.3g} T)")
+            ax.plot(tt, sat["s_eq_fit"] * -np.expm1(-tt / sat["tau_fit"]), "--", lw=0.9,
+                    color=line.get_color(), label=f"S_eq(1-e^(-t/T_s)): {state}")
     ax.set_xlabel("t/T")
     ax.set_ylabel("Zs/H")
     ax.set_title("Fig. 10: scour depth at the first node")

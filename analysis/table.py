@@ -27,6 +27,7 @@ from .io import AnalysisInputError
 COLUMNS = ["run", "case", "T", "H", "h", "L", "kh", "h_over_L", "Zs_m", "Zs_m_over_H", "measured_Zs_m",
            "error_vs_measured", "xie_formula_Zs_m", "error_vs_xie_formula", "deepest_scour_x_over_L",
            "deposition_x_over_L", "pattern_period_over_L", "power_law_a", "power_law_b",
+           "S_eq", "S_eq_over_H", "S_eq_T_s_periods", "S_eq_identified", "error_S_eq_vs_measured",
            "streaming_ratio", "streaming_direction_agreement", "suspended_ratio_L8",
            "duration_periods", "checks_passed", "checks_failed"]
 
@@ -62,6 +63,7 @@ def load_metrics(paths):
 def row_of(m):
     w, b, f, t = m["wave"], m.get("bed") or {}, m.get("fluid") or {}, m.get("transport") or {}
     pl = b.get("power_law") or {}
+    sat = b.get("saturation") or {}
     ck = m.get("checks", {})
     return dict(
         run=m["run"], case=m["case"], T=w["T"], H=w["H"], h=w["h"], L=w["L"], kh=w["kh"], h_over_L=w["h_over_L"],
@@ -71,7 +73,11 @@ def row_of(m):
         deepest_scour_x_over_L=b.get("deepest_scour_x_over_L"),
         deposition_x_over_L=b.get("deposition_x_over_L"),
         pattern_period_over_L=b.get("pattern_period_over_L"), power_law_a=pl.get("a"),
-        power_law_b=pl.get("b"), streaming_ratio=f.get("streaming_ratio"),
+        power_law_b=pl.get("b"), S_eq=b.get("S_eq"), S_eq_over_H=sat.get("s_eq"),
+        S_eq_T_s_periods=sat.get("tau"), S_eq_identified=sat.get("identified"),
+        error_S_eq_vs_measured=(b["S_eq"] / w["measured_Zs_m"] - 1)
+        if b.get("S_eq") and w.get("measured_Zs_m") else None,
+        streaming_ratio=f.get("streaming_ratio"),
         streaming_direction_agreement=f.get("direction_agreement"),
         suspended_ratio_L8=t.get("suspended_ratio_cycle_mean"), duration_periods=b.get("duration_periods"),
         checks_passed=";".join(k for k, v in ck.items() if v is True),
@@ -132,7 +138,8 @@ def cross_case_figures(ms, fig_dir):
                             measured_over_H=meas / H if meas is not None else None))
         if st is not None:
             ser.append(dict(name=m["run"], t_over_T=st["t_over_T"], zs_over_H=st["Zs_period_mean_over_H"],
-                            fit=b.get("power_law"), zs_inst_over_H=st["Zs_over_H"]))
+                            fit=b.get("power_law"), zs_inst_over_H=st["Zs_over_H"],
+                            saturation=b.get("saturation")))
         if sm is not None or bp is not None:
             f15.append(dict(name=m["run"], x_over_L=sm["x_over_L"] if sm is not None else None,
                             u_nb=sm["u_near_bed"] if sm is not None else None,

@@ -73,6 +73,11 @@ def test_case_metrics_match_the_prescribed_answers(case_run):
     assert b["pattern"]["extrema_period"] == pytest.approx(L / 2, rel=0.05)
     # Zs ∝ t^0.5 by construction: the fit on the per-snapshot series recovers the exponent
     assert b["power_law_instantaneous"]["b"] == pytest.approx(0.5, abs=0.03)
+    # the equilibrium fit is recorded, and S_eq is given only when identified
+    sat = b["saturation"]
+    assert sat["n"] > 3 and sat["tau_fit"] > 0 and sat["identified"] == (b["S_eq"] is not None)
+    if sat["identified"]:
+        assert b["S_eq"] == pytest.approx(sat["s_eq"] * CASE["H"], rel=1e-12)
     # the period-averaged series: trailing one-period mean of the prescribed a(t) (bed.py docstring)
     T, L, A, t0, t1 = CASE["T"], info["L"], info["amplitude"], info["t0"], info["t_end"]
     with open(out / "scour_time.csv") as fh:
@@ -262,3 +267,22 @@ def test_module_entry_point_reports_errors_in_one_line(tmp_path):
     assert r.returncode == 2
     assert r.stderr.strip().splitlines()[-1].startswith("analysis: error: sediment file")
     assert len([ln for ln in r.stderr.splitlines() if "error" in ln]) == 1
+
+
+def test_scour_fit_from_the_csv_equals_the_case_metrics(case_run, tmp_path, capsys):
+    """`scour-fit` refits Zs(t) from scour_time.csv alone (runs whose sediment file is gone) and
+    gives the numbers `case` put in metrics.json; a file that is not such a CSV is refused."""
+    out, m, _ = case_run
+    js = tmp_path / "fits.json"
+    assert cli.main(["scour-fit", "--scour-time", str(out / "scour_time.csv"),
+                     "--fit-start-periods", str(m["options"]["fit_start_periods"]),
+                     "--out", str(js)]) == 0
+    fit = json.loads(js.read_text())[str(out / "scour_time.csv")]
+    # the CSV holds 9 significant digits: equal to 1e-6
+    for key in ("s_eq_fit", "tau_fit", "identified"):
+        assert fit["saturation"][key] == pytest.approx(m["bed"]["saturation"][key], rel=1e-6)
+    assert fit["power_law"]["b"] == pytest.approx(m["bed"]["power_law"]["b"], rel=1e-6)
+    bad = tmp_path / "bad.csv"
+    bad.write_text("a,b\n1,2\n")
+    assert cli.main(["scour-fit", "--scour-time", str(bad)]) == 2
+    assert "not a scour_time.csv" in capsys.readouterr().err

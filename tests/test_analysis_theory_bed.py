@@ -141,3 +141,25 @@ def test_power_law_fit_recovers_exponent():
     assert fit["n"] == int(np.sum(t >= 1.0))
     assert bed.power_law_fit([1, 2], [0.1, 0.2]) is None
     assert bed.power_law_fit(t, -y) is None          # no positive scour: no fit
+
+
+def test_saturation_fit_recovers_a_known_equilibrium_and_refuses_a_growing_run():
+    """S(t) = S_eq (1 - e^(-t/T_s)) (REFERENCE §3, time development): exact data with T_s = 12 T
+    over 60 T give S_eq and T_s back; with T_s = 400 T the 60 T record is still in its growth
+    phase, so S_eq is not identified (None, with the reason) although the fit itself is close."""
+    t = np.linspace(0.1, 60, 600)
+    y = 0.45 * -np.expm1(-t / 12.0)
+    fit = bed.saturation_fit(t, y, t_min=2.0)
+    assert fit["identified"] and fit["reason"] is None
+    assert fit["s_eq"] == pytest.approx(0.45, rel=1e-6)
+    assert fit["tau"] == pytest.approx(12.0, rel=1e-6)
+    assert fit["r2"] == pytest.approx(1.0, abs=1e-10) and fit["n"] == int(np.sum(t >= 2.0))
+    # noise of 2 % of S_eq: still within 3 %
+    rng = np.random.default_rng(3)
+    noisy = bed.saturation_fit(t, y + 0.009 * rng.standard_normal(t.size), t_min=2.0)
+    assert noisy["s_eq"] == pytest.approx(0.45, rel=0.03)
+    grow = bed.saturation_fit(t, 2.0 * -np.expm1(-t / 400.0), t_min=2.0)
+    assert not grow["identified"] and grow["s_eq"] is None and "still growing" in grow["reason"]
+    assert grow["tau_fit"] > 30.0                      # the record: T_s beyond half the run
+    assert bed.saturation_fit(t[:3], y[:3]) is None
+    assert bed.saturation_fit(t, -y) is None
