@@ -60,7 +60,8 @@ def test_frozen_grains_are_still_in_the_full_run_and_surface_transport_unchanged
     # premise: in the full run the grains the shortcut froze only creep (the bed compacts
     # under the moving layers: measured median 0.9 %, max 4 % of D over 0.06 s), while the
     # surface layer moves about 1 D
-    disp_full = np.hypot(xf_ - x0, zf_ - z0)
+    disp_full = np.ma.filled(np.hypot(xf_ - x0, zf_ - z0), np.nan)   # netCDF4 gives masked arrays
+    assert np.all(np.isfinite(disp_full))
     assert np.median(disp_full[frozen]) < 0.02 * D, np.median(disp_full[frozen]) / D
     assert np.max(disp_full[frozen]) < 0.10 * D, np.max(disp_full[frozen]) / D
     # frozen grains did not move at all with the shortcut (not integrated)
