@@ -10,7 +10,7 @@ Commands (inputs and outputs explicit, for Snakemake ``shell:`` rules):
 * ``animate`` --case-json J --sediment S.nc --out cycle.gif [--options-json O]
 * ``bedflux`` --inputs R.json|R.csv ... --out-dir DIR [--figure-formats png,pdf]   (paper Fig. 6)
 * ``synthetic`` --case-json J --out-dir DIR   (known-answer fluid/bed/sediment files, for smoke runs)
-* ``scour-fit`` --scour-time DIR/scour_time.csv ... [--fit-start-periods 2] [--out fits.json]
+* ``scour-fit`` --scour-time DIR/scour_time.csv ... [--fit-start-periods P] [--out fits.json]
   (the power law and the equilibrium fit of Zs(t) again, from the CSVs ``case`` wrote: for runs
   whose sediment files are gone)
 
@@ -70,7 +70,9 @@ def _parser():
     s.add_argument("--periods", type=float, default=4.0)
     f = sub.add_parser("scour-fit", help="power law and equilibrium fit from scour_time.csv files")
     f.add_argument("--scour-time", nargs="+", required=True, help="scour_time.csv files of `case`")
-    f.add_argument("--fit-start-periods", type=float, default=2.0)
+    f.add_argument("--fit-start-periods", type=float, default=None,
+                   help="first period fitted (default: the analysis option's default, "
+                        "analysis/io.py OPTIONS_SCHEMA; config/paper.yaml uses 2)")
     f.add_argument("--out", help="JSON file (default: stdout)")
     return p
 
@@ -78,6 +80,9 @@ def _parser():
 def cmd_scour_fit(args):
     import csv
     from . import bed
+    from .io import OPTIONS_SCHEMA
+    t_min = (args.fit_start_periods if args.fit_start_periods is not None else
+             OPTIONS_SCHEMA["properties"]["fit_start_periods"]["default"])
     out = {}
     for path in args.scour_time:
         p = Path(path)
@@ -92,8 +97,8 @@ def cmd_scour_fit(args):
         t = [float(r["t_over_T"]) for r in rows]
         y = [float(r["Zs_period_mean_over_H"]) if r["Zs_period_mean_over_H"] not in ("", "nan")
              else float("nan") for r in rows]
-        out[str(p)] = dict(power_law=bed.power_law_fit(t, y, args.fit_start_periods),
-                           saturation=bed.saturation_fit(t, y, args.fit_start_periods),
+        out[str(p)] = dict(power_law=bed.power_law_fit(t, y, t_min),
+                           saturation=bed.saturation_fit(t, y, t_min), fit_start_periods=t_min,
                            final_Zs_period_mean_over_H=y[-1])
     text = json.dumps(out, indent=1)
     if args.out:
