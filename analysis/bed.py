@@ -350,13 +350,16 @@ def saturation_fit(t_over_T, zs_over_H, t_min=1.0, identified_fraction=0.5):
     a, b = grid[max(k - 1, 0)], grid[min(k + 1, grid.size - 1)]
     g = (math.sqrt(5.0) - 1.0) / 2.0                         # golden-section refinement
     c, d = b - g * (b - a), a + g * (b - a)
-    for _ in range(60):
-        if fit_at(c)[1] < fit_at(d)[1]:
-            b, d = d, c
+    fc, fd = fit_at(c)[1], fit_at(d)[1]
+    for _ in range(60):                                      # one new evaluation per step
+        if fc < fd:
+            b, d, fd = d, c, fc
             c = b - g * (b - a)
+            fc = fit_at(c)[1]
         else:
-            a, c = c, d
+            a, c, fc = c, d, fd
             d = a + g * (b - a)
+            fd = fit_at(d)[1]
     log_tau = 0.5 * (a + b)
     s_eq, ss_res = fit_at(log_tau)
     tau = math.exp(log_tau)

@@ -78,9 +78,9 @@ def _parser():
 
 
 def cmd_scour_fit(args):
-    import csv
     from . import bed
     from .io import OPTIONS_SCHEMA
+    from .table import read_csv_columns
     t_min = (args.fit_start_periods if args.fit_start_periods is not None else
              OPTIONS_SCHEMA["properties"]["fit_start_periods"]["default"])
     out = {}
@@ -88,18 +88,15 @@ def cmd_scour_fit(args):
         p = Path(path)
         if not p.exists():
             raise AnalysisInputError(f"scour-fit: {p}: does not exist")
-        with open(p) as fh:
-            rows = list(csv.DictReader(fh))
+        cols = read_csv_columns(p)
         need = ("t_over_T", "Zs_period_mean_over_H")
-        if not rows or any(k not in rows[0] for k in need):
+        if not cols or any(k not in cols for k in need):
             raise AnalysisInputError(f"scour-fit: {p}: not a scour_time.csv of `analysis case` "
                                      f"(needs columns {list(need)})")
-        t = [float(r["t_over_T"]) for r in rows]
-        y = [float(r["Zs_period_mean_over_H"]) if r["Zs_period_mean_over_H"] not in ("", "nan")
-             else float("nan") for r in rows]
+        t, y = cols["t_over_T"], cols["Zs_period_mean_over_H"]
         out[str(p)] = dict(power_law=bed.power_law_fit(t, y, t_min),
                            saturation=bed.saturation_fit(t, y, t_min), fit_start_periods=t_min,
-                           final_Zs_period_mean_over_H=y[-1])
+                           final_Zs_period_mean_over_H=float(y[-1]))
     text = json.dumps(out, indent=1)
     if args.out:
         Path(args.out).write_text(text + "\n")

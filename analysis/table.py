@@ -85,7 +85,8 @@ def row_of(m):
     )
 
 
-def _read_csv(path):
+def read_csv_columns(path):
+    """A CSV written by `case` as {column: float array}; None when missing or empty."""
     if not Path(path).exists():
         return None
     with open(path) as f:
@@ -120,11 +121,11 @@ def cross_case_figures(ms, fig_dir):
     for m in ms:
         w, d = m["wave"], m["_dir"]
         H, L = w["H"], w["L"]
-        bp = _read_csv(d / "bed_profile.csv")
-        st = _read_csv(d / "scour_time.csv")
-        sm = _read_csv(d / "streaming.csv")
-        sc = _read_csv(d / "suspended_cycle.csv")
-        fc = _read_csv(d / "fluid_cycle_L8.csv")
+        bp = read_csv_columns(d / "bed_profile.csv")
+        st = read_csv_columns(d / "scour_time.csv")
+        sm = read_csv_columns(d / "streaming.csv")
+        sc = read_csv_columns(d / "suspended_cycle.csv")
+        fc = read_csv_columns(d / "fluid_cycle_L8.csv")
         b = m.get("bed") or {}
         if bp is not None:
             mp = (m.get("case_input") or {}).get("measured_profile")
