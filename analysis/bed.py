@@ -35,7 +35,10 @@ the last snapshot); the largest period-averaged Zs at any time is reported as we
 
 **Deepest scour and deposition** — on the final profile (mean z_b over the final window), the x of
 the largest erosion and of the largest accretion over the bed interior (away from the seaward end
-of the DEM bed, which slumps).
+of the DEM bed, which slumps). **First hole** — the deepest scour of the final profile within the
+first half wavelength (x ≤ L/2): the hole in front of the wall, whose position REFERENCE X3 tests
+against [L/8, 3L/8]. On a bed longer than L/2 every node has a hole, and the deepest of the whole
+bed may be the second (measured: 1.0 L bed, Xie 1, 60 T: 0.745 L, 0.4 % deeper than the first).
 
 **Pattern period λ_b** — two estimates on the final profile minus its mean: (a) the wavelength
 whose least-squares sinusoid explains most variance, scanned over [0.2 L, 1.5 L] (limited by the
@@ -211,6 +214,14 @@ def scour_and_deposition(x, erosion, x_max=None):
     i_d = idx[np.argmin(e[sel])]
     return dict(scour_depth=float(e[i_s]), scour_x=float(x[i_s]),
                 deposition_height=float(-e[i_d]), deposition_x=float(x[i_d]))
+
+
+def first_hole(x, erosion, L, x_max=None):
+    """The scour hole in front of the wall (REFERENCE X3: its position is tested against
+    [L/8, 3L/8]): the deepest scour of the profile within the first half wavelength,
+    x <= min(L/2, x_max). A bed longer than L/2 has a hole at every node (L/4 + n L/2), and any
+    of them may be the deepest of the whole bed (scour_and_deposition), so X3 uses this one."""
+    return scour_and_deposition(x, erosion, 0.5 * L if x_max is None else min(x_max, 0.5 * L))
 
 
 def pattern_period_fit(x, profile, lam_min, lam_max, n_scan=400):

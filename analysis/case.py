@@ -141,6 +141,7 @@ def analyze_sediment(sed, case, opts):
     erosion_final = zb[0] - zb_final
     zs_m, x_s_window = bed.scour_depth_in_window(x_bins, erosion_final, x_lo, x_hi)
     sd = bed.scour_and_deposition(x_bins, erosion_final, x_interior)
+    first = bed.first_hole(x_bins, erosion_final, L, x_interior)    # REFERENCE X3
     interior = (x_bins <= x_interior) & np.isfinite(zb_final)
     change = -erosion_final[interior]          # the pattern is that of the bed change
     pattern = dict(fit_period=None, fit_amplitude=None, fit_first_minimum_x=None,
@@ -199,7 +200,7 @@ def analyze_sediment(sed, case, opts):
             f"no bed bin in the scour window [{w0 * L:.3g}, {w1 * L:.3g}] m (bed bins reach x = "
             f"{float(np.nanmax(np.where(np.isfinite(zb[0]), x_bins, np.nan))):.3g} m)"),
         covers_window=bool(np.nanmax(np.where(np.isfinite(zb[0]), x_bins, np.nan)) >= 3 * L / 8),
-        x_s_window=x_s_window, scour_deposition=sd,
+        x_s_window=x_s_window, scour_deposition=sd, first_hole=first,
         x_end=x_end, x_interior=x_interior, pattern=pattern, fit=fit, mode_counts=mode_counts,
         phase_centres=(np.arange(n_ph) + 0.5) / n_ph, load_bins=load_bins_mean, ratio_bins=ratio_bins,
         nsnap_bins=nsnap_bins, ratio_mean=ratio_mean, n_cycle_snapshots=int(in_cycle.sum()),
@@ -382,6 +383,10 @@ def _analyze_and_write(tmp, out_dir, case, opts, fluid, sed, fluid_path, sedimen
             deepest_scour=_f(sd["scour_depth"]), deepest_scour_x=_f(sd["scour_x"]),
             deepest_scour_x_over_L=_f(sd["scour_x"] / L), deposition_height=_f(sd["deposition_height"]),
             deposition_x=_f(sd["deposition_x"]), deposition_x_over_L=_f(sd["deposition_x"] / L),
+            first_hole_depth=_f(S["first_hole"]["scour_depth"]),
+            first_hole_x=_f(S["first_hole"]["scour_x"]),
+            first_hole_x_over_L=_f(S["first_hole"]["scour_x"] / L),
+            first_hole_definition="deepest erosion of the final profile in x <= min(L/2, bed interior)",
             bed_interior_x_max=_f(S["x_interior"]),
             pattern=S["pattern"],
             pattern_period_over_L=_f(S["pattern"]["fit_period"] / L) if S["pattern"]["fit_period"] else None,
@@ -463,7 +468,7 @@ def _analyze_and_write(tmp, out_dir, case, opts, fluid, sed, fluid_path, sedimen
     # ---- checks against REFERENCE targets (reported, never asserted here)
     ck = metrics["checks"]
     if sr is not None:
-        xs_ = sr["deepest_scour_x"]
+        xs_ = sr["first_hole_x"]      # X3 is the hole in front of the wall (first node)
         ck["X3_deepest_scour_in_L8_3L8"] = (None if xs_ is None or not sr["bed_covers_L8_to_3L8"]
                                              else bool(L / 8 <= xs_ <= 3 * L / 8))
         pp = sr["pattern_period_over_L"]

@@ -68,6 +68,7 @@ def test_case_metrics_match_the_prescribed_answers(case_run):
     assert b["Zs_m"] == pytest.approx(zs_expected, abs=0.15 * D)
     assert b["x_Zs_final"] == pytest.approx(x_expected, abs=3 * 2 * D)
     assert b["deepest_scour_x"] == pytest.approx(x_expected, abs=3 * 2 * D)
+    assert b["first_hole_x"] == pytest.approx(x_expected, abs=3 * 2 * D)
     assert b["deposition_x"] < 3 * 2 * D                        # the antinode at the wall
     assert b["pattern_period_over_L"] == pytest.approx(0.5, rel=0.03)
     assert b["pattern"]["extrema_period"] == pytest.approx(L / 2, rel=0.05)

@@ -163,3 +163,21 @@ def test_saturation_fit_recovers_a_known_equilibrium_and_refuses_a_growing_run()
     assert grow["tau_fit"] > 30.0                      # the record: T_s beyond half the run
     assert bed.saturation_fit(t[:3], y[:3]) is None
     assert bed.saturation_fit(t, -y) is None
+
+
+def test_first_hole_is_the_one_in_front_of_the_wall():
+    """REFERENCE X3 tests the hole in front of the wall: on a bed 1.25 L long whose second
+    hole (3L/4) is 10 % deeper than the first (L/4), the deepest scour of the whole bed is the
+    second, and bed.first_hole finds the first (within the first half wavelength)."""
+    L = 1.7118
+    x = np.linspace(0.0, 1.25 * L, 2001)
+    erosion = 0.01 * np.sin(2 * np.pi * (x - L / 8) / (L / 2)) * np.where(x > L / 2, 1.1, 1.0)
+    whole = bed.scour_and_deposition(x, erosion, 1.2 * L)
+    first = bed.first_hole(x, erosion, L, 1.2 * L)
+    assert whole["scour_x"] == pytest.approx(0.75 * L, abs=1e-3 * L)
+    assert whole["scour_depth"] == pytest.approx(0.011, rel=1e-4)
+    assert first["scour_x"] == pytest.approx(0.25 * L, abs=1e-3 * L)
+    assert first["scour_depth"] == pytest.approx(0.010, rel=1e-4)
+    # a bed shorter than L/2 ends the search at its interior
+    short = bed.first_hole(x, erosion, L, 0.2 * L)
+    assert short["scour_x"] <= 0.2 * L
