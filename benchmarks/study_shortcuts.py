@@ -90,13 +90,18 @@ def figure(rows, path):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    xs = []
     for r in rows:
         y = abs(r["Zs_m_change"]) * 100
-        x = r["saving_wall"] if r["saving_wall"] == r["saving_wall"] else 1.0
+        x = r["saving_wall"] if math.isfinite(r["saving_wall"]) and r["saving_wall"] > 0 else 1.0
+        if not math.isfinite(y):        # no Zs,m in one of the two runs: nothing to place
+            continue
+        xs.append(x)
         ax.plot(x, y, "o")
         ax.annotate(r["shortcut"], (x, y), fontsize=7, xytext=(4, 3), textcoords="offset points")
     ax.axhline(5.0, color="r", ls="--", lw=0.8, label="issue-6 bound: |ΔZs,m| < 5 %")
-    ax.set_xscale("log")
+    if xs:
+        ax.set_xscale("log")
     ax.set_xlabel("saving (wall of the full version / wall of the shortcut; 1 = not timed)")
     ax.set_ylabel("|ΔZs,m| against the full version [%]")
     ax.grid(alpha=0.3)

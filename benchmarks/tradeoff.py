@@ -99,7 +99,7 @@ def speed_accuracy_figure(rows, path, title, cost_key="cpu_s", error_key="error"
     if front:
         ax.step([cost[i] for i in front], [err[i] for i in front], where="post", color="k",
                 lw=1.0, alpha=0.6, label="Pareto front")
-    if log_cost:
+    if log_cost and any(math.isfinite(c) and c > 0 for c in cost):
         ax.set_xscale("log")
     ax.set_xlabel(f"cost: {cost_key.replace('_', ' ')}")
     ax.set_ylabel(error_label)

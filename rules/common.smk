@@ -95,6 +95,8 @@ def sediment_sets(cfg):
     for name, overrides in raw.items():
         c = base
         for key, value in (overrides or {}).items():
+            if key in SET_WORKFLOW_KEYS:
+                continue                # a workflow key of the set (set_workflow_keys)
             try:
                 c = set_dotted(c, key, value)
             except KeyError:
@@ -102,6 +104,27 @@ def sediment_sets(cfg):
                                   f"the sediment configuration") from None
         sets[name] = c
     return sets
+
+
+# Keys a sediment set may carry besides dotted keys of sediment.config: case-scaled workflow
+# settings that otherwise hold for the whole run (sediment.<key>), e.g. a bed-extent study in one
+# config: {kn16_bed1p0L: {contact.dt: 1.8e-5, bed_extent_wavelengths: 1.0}}.
+SET_WORKFLOW_KEYS = ("bed_extent_wavelengths",)
+
+
+def set_workflow_keys(cfg):
+    """{set name: {workflow key: value}} of the sets that override one (SET_WORKFLOW_KEYS)."""
+    out = {}
+    for name, overrides in (cfg["sediment"].get("sets") or {}).items():
+        for key in SET_WORKFLOW_KEYS:
+            if key in (overrides or {}):
+                v = overrides[key]
+                if v is not None and (isinstance(v, bool) or not isinstance(v, (int, float))
+                                      or v <= 0):
+                    raise ConfigError(f"config key sediment.sets.{name}.{key} = {v!r} is not "
+                                      f"allowed: a number > 0 (wavelengths) or null")
+                out.setdefault(name, {})[key] = v
+    return out
 
 
 def _dotted_keys(d, prefix=""):

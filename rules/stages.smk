@@ -18,6 +18,7 @@ def _fail(msg):
 try:
     CASES = load_cases(config)
     SETS = sediment_sets(config)
+    SET_KEYS = set_workflow_keys(config)
 except (ConfigError, SedimentConfigError) as e:
     _fail(str(e))
 
@@ -88,8 +89,9 @@ def sediment_config(case, sed):
     c = json.loads(json.dumps(SETS[sed]))
     cs = case_summary(case)
     c["fluid"]["case"] = {"T": cs["T"], "H": cs["H"], "h": cs["h"]}
-    if SED["bed_extent_wavelengths"]:
-        c["bed"]["x1"] = round(c["bed"]["x0"] + SED["bed_extent_wavelengths"] * cs["L"], 4)
+    extent = SET_KEYS.get(sed, {}).get("bed_extent_wavelengths", SED["bed_extent_wavelengths"])
+    if extent:
+        c["bed"]["x1"] = round(c["bed"]["x0"] + extent * cs["L"], 4)
     if SED["duration_periods"]:
         c["fluid"]["duration"] = SED["duration_periods"] * cs["T"]
     if SED["snapshots_per_period"]:

@@ -58,3 +58,67 @@ if STUDIES:
         threads: 1
         shell:
             "{PY} -m benchmarks study_dem --what all --out results/studies --threads 1 2> {log}"
+
+
+# Sediment knobs against Xie's Zs,m on one cached fluid field (config key `scour_study`,
+# config/knobs_xie1_60T.yaml). Target: `snakemake scour_study --configfile config/paper.yaml
+# config/knobs_xie1_60T.yaml`. Each point is a sediment set of the config; the costs are the
+# sediment rule's benchmark files.
+SCOUR = config.get("scour_study") or {}
+
+if SCOUR:
+    _sc_case = SCOUR["case"]
+    _sc_sets = list(SCOUR["points"]) + [s for p in (SCOUR.get("pairs") or {}).values() for s in p]
+    if _sc_case not in CASES:
+        _fail(f"config key scour_study.case: {_sc_case!r} is not one of cases ({', '.join(CASES)})")
+    for _s in _sc_sets + ([SCOUR["base"]] if SCOUR.get("base") else []):
+        if _s not in SETS:
+            _fail(f"config key scour_study: set {_s!r} is not a sediment set of this config "
+                  f"(sets: {', '.join(SETS)})")
+    if SCOUR.get("base") and SCOUR["base"] not in SCOUR["points"]:
+        _fail(f"config key scour_study.base: {SCOUR['base']!r} is not one of scour_study.points")
+
+    def _sc_run(s):
+        return f"results/analysis/{_sc_case}/{s},benchmarks_out/sediment/{_sc_case}/{s}.tsv"
+
+    def _scour_args():
+        a = []
+        for s, (knob, value) in SCOUR["points"].items():
+            a += ["--point", f"{knob}={value}={_sc_run(s)}"]
+        if SCOUR.get("base"):
+            knob, value = SCOUR["points"][SCOUR["base"]]
+            a += ["--base", f"{knob}={value}"]
+        return " ".join(shlex.quote(x) for x in a)
+
+    def _pair_args():
+        a = []
+        for label, (full, short) in (SCOUR.get("pairs") or {}).items():
+            r, s = _sc_run(full).split(","), _sc_run(short).split(",")
+            a += ["--pair", f"{label}={r[0]},{s[0]},{r[1]},{s[1]}"]
+        return " ".join(shlex.quote(x) for x in a)
+
+    _SC_OUT = [f"results/studies/scour_{_sc_case}.csv"]
+    if SCOUR.get("pairs"):
+        _SC_OUT.append(f"results/studies/shortcuts_{_sc_case}.csv")
+
+    rule scour_study:
+        input:
+            _SC_OUT,
+
+    rule scour_study_collect:
+        input:
+            [f"results/analysis/{_sc_case}/{s}/metrics.json" for s in dict.fromkeys(_sc_sets)],
+        output:
+            _SC_OUT,
+        params:
+            points=_scour_args(),
+            pairs=_pair_args(),
+            case=_sc_case,
+            src=source_hash("benchmarks"),
+        log:
+            f"logs/studies/scour_{_sc_case}.log",
+        shell:
+            "({PY} -m benchmarks study_scour --out results/studies/scour_{params.case}.csv "
+            "{params.points} && if [ -n {params.pairs:q} ]; then {PY} -m benchmarks "
+            "study_shortcuts --out results/studies/shortcuts_{params.case}.csv {params.pairs}; "
+            "fi) > {log} 2>&1"

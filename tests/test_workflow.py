@@ -1,6 +1,7 @@
 """The Snakemake workflow (issue 5): dry runs of every config, a tiny end-to-end run through every
 rule, a sediment change that reruns sediment and analysis but never the fluid, and bad input that
 fails before any job runs. Each test works on a copy of the workflow in a temporary directory."""
+import csv
 import json
 import os
 import re
@@ -206,3 +207,37 @@ def test_missing_and_foreign_fluid_files_are_refused(workdir):
                      "--frames-per-period", "10"]) == 0
     _bad(workdir, {"fluid": {"source": "file", "files": {"xie1": str(workdir / "xie2.nc")}}},
          r"different case")
+
+
+def test_scour_study_target_and_per_set_bed_extent(workdir):
+    """Issue 6 item 1 as a workflow target: `snakemake scour_study` runs the sets it names on
+    one fluid file and writes the knob table (benchmarks/study_scour.py) and the shortcut pairs;
+    a set's own bed_extent_wavelengths sets bed.x1 for that set only."""
+    cfg = json.loads(json.dumps(TINY))
+    L = 1.7118                                       # xie1, linear dispersion (REFERENCE W1)
+    cfg["sediment"]["sets"] = {"a": {}, "b": {"bed_extent_wavelengths": 0.04}}
+    cfg["scour_study"] = {"case": "xie1", "base": "a",
+                          "points": {"a": ["bed_extent", "0.05 m"], "b": ["bed_extent", "0.04L"]},
+                          "pairs": {"b vs a": ["a", "b"]}}
+    name = _write_cfg(workdir, cfg, "scour.yaml")
+    r = _snakemake(workdir, "scour_study", "--configfile", name)
+    assert r.returncode == 0, r.stdout[-4000:] + r.stderr[-4000:]
+    done = _job_counts(r.stdout + r.stderr)
+    assert done.get("fluid") == 1 and done.get("sediment") == 2 and done.get("bed") == 2, done
+    res = workdir / "results"
+    xa = yaml.safe_load((res / "configs/sediment/xie1-a.yaml").read_text())["bed"]["x1"]
+    xb = yaml.safe_load((res / "configs/sediment/xie1-b.yaml").read_text())["bed"]["x1"]
+    assert xa == pytest.approx(0.05) and xb == pytest.approx(round(0.04 * L, 4), abs=2e-4)
+    with open(res / "studies/scour_xie1.csv") as fh:
+        rows = list(csv.DictReader(fh))
+    assert [r["value"] for r in rows] == ["0.05 m", "0.04L"]
+    assert all(float(r["cpu_s"]) > 0 and r["case"] == "xie1" for r in rows)
+    assert (res / "studies/scour_xie1.png").exists()
+    assert (res / "studies/shortcuts_xie1.csv").read_text().count("\n") == 2
+
+
+def test_bad_scour_study_and_set_extent_are_refused(workdir):
+    _bad(workdir, {"sediment.sets": {"a": {"bed_extent_wavelengths": -1}}},
+         r"sediment.sets.a.bed_extent_wavelengths = -1 is not allowed")
+    _bad(workdir, {"scour_study": {"case": "xie1", "points": {"zz": ["k", "v"]}}},
+         r"scour_study: set 'zz' is not a sediment set")

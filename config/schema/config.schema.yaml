@@ -93,7 +93,7 @@ properties:
       sets:
         type: [object, "null"]
         default: null
-        description: "named sediment variants, each a mapping of dotted keys of sediment.config to values; null: one set 'base' (none when a sweep is given)"
+        description: "named sediment variants, each a mapping of dotted keys of sediment.config to values (and optionally bed_extent_wavelengths, which then overrides sediment.bed_extent_wavelengths for that set); null: one set 'base' (none when a sweep is given)"
   sweep:
     type: [object, "null"]
     default: null
@@ -115,6 +115,29 @@ properties:
     exclusiveMinimum: 0
     default: null
     description: "particle spacing [m] of a Martin & Moyce dam break run as a demo of the fluid core (the validation scene, front vs the experiment: JSON + figure); null for none"
+  scour_study:
+    type: [object, "null"]
+    default: null
+    additionalProperties: false
+    required: [case, points]
+    description: >
+      Sediment knobs scored against Xie's measured Zs,m (issue 6; target `scour_study`,
+      benchmarks/study_scour.py): every point is a sediment set of this config run on `case`,
+      all on the one fluid file; `base` is the set changes refer to; `pairs` compares shortcut
+      sets with their full versions (benchmarks/study_shortcuts.py). Writes
+      results/studies/scour_<case>.csv and, with pairs, results/studies/shortcuts_<case>.csv.
+    properties:
+      case: {type: string, description: "the case all points run on (one of cases)"}
+      base: {type: [string, "null"], description: "set name the changes refer to (optional)"}
+      points:
+        type: object
+        minProperties: 1
+        description: "{set name: [knob, value label]}"
+        additionalProperties: {type: array, minItems: 2, maxItems: 2, items: {type: string}}
+      pairs:
+        type: object
+        description: "{label: [full-version set, shortcut set]} (optional)"
+        additionalProperties: {type: array, minItems: 2, maxItems: 2, items: {type: string}}
   studies:
     type: object
     default: {}
