@@ -20,6 +20,7 @@ sediment:
     kn16_nohind:     {contact.dt: 1.8e-5, fluid.solid_fraction_max: 0.0}
     kn16_expnone:    {contact.dt: 1.8e-5, fluid.exposure: none}
     kn16_freeze:     {contact.dt: 1.8e-5, freeze.enabled: true}
+    kn16_seed2:      {contact.dt: 1.8e-5, bed.seed: 2}      # the noise floor: another random bed
     kn16_bed0p5L:    {contact.dt: 1.8e-5, bed_extent_wavelengths: 0.5}
     kn16_bed1p0L:    {contact.dt: 1.8e-5, bed_extent_wavelengths: 1.0}
 scour_study:
@@ -35,10 +36,12 @@ scour_study:
     kn16_nohind: [hindrance, solid_fraction_max=0]
     kn16_expnone: [exposure, none]
     kn16_freeze: [freeze, "on"]
+    kn16_seed2: [noise, bed seed 2]
     kn16_bed0p5L: [bed_extent, 0.5L]
     kn16_bed1p0L: [bed_extent, 1.0L]
   pairs:
     "k_n/16 vs the paper's k_n": [kn1, kn16]
     "freeze (defaults) vs all grains integrated": [kn16, kn16_freeze]
+    "noise floor: another random bed (seed 2)": [kn16, kn16_seed2]
     "DEM over 0.75 L (paper.yaml) vs 1.0 L": [kn16_bed1p0L, kn16]
     "DEM over 0.5 L vs 1.0 L": [kn16_bed1p0L, kn16_bed0p5L]
