@@ -4,7 +4,7 @@ against Xie for test 1"), from the analysis outputs of workflow runs alone:
     python -m benchmarks study_scour --out docs/studies/dem_scour_xie1.csv --base "stiffness=k_n/16" \\
         --point "stiffness=k_n/16=RUN_DIR,SEDIMENT_BENCH.tsv" ...
 
-Each ``--point`` is ``KNOB=VALUE=RUN_DIR[,BENCH]``: the knob and its setting (labels), the
+Each ``--point`` is ``KNOB=VALUE=RUN_DIR[,BENCH]`` (VALUE may hold '='): the knob and its setting, the
 analysis directory of the run (``metrics.json`` as ``python -m analysis case`` writes it) and,
 optionally, the Snakemake ``benchmark:`` TSV of the rule whose cost the knob changes (the
 sediment rule; several joined by ``+``). Every point must come from the same case and the
@@ -66,10 +66,11 @@ def point(knob, value, run_dir, bench=None) -> dict:
 def study(specs, base=None) -> list[dict]:
     rows = []
     for spec in specs:
-        parts = spec.split("=", 2)
-        if len(parts) != 3 or not parts[2]:
+        # the knob is up to the first '=', the run after the last: the value may hold '='
+        head, _, rest = spec.rpartition("=")
+        knob, sep, value = head.partition("=")
+        if not sep or not knob or not rest:
             raise StudyError(f"--point {spec!r}: expected KNOB=VALUE=RUN_DIR[,BENCH]")
-        knob, value, rest = parts
         run_dir, _, bench = rest.partition(",")
         rows.append(point(knob, value, run_dir, bench or None))
     first = rows[0]

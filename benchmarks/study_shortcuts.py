@@ -63,7 +63,10 @@ def compare(label, ref_dir, run_dir, ref_bench=None, run_bench=None) -> dict:
                deepest_x_over_L_full=mr["bed"].get("deepest_scour_x_over_L"),
                deepest_x_over_L_shortcut=ms["bed"].get("deepest_scour_x_over_L"),
                deposition_x_over_L_full=mr["bed"].get("deposition_x_over_L"),
-               deposition_x_over_L_shortcut=ms["bed"].get("deposition_x_over_L"))
+               deposition_x_over_L_shortcut=ms["bed"].get("deposition_x_over_L"),
+               # the hole in front of the wall (analysis/bed.py first_hole; older metrics: none)
+               first_hole_x_over_L_full=mr["bed"].get("first_hole_x_over_L"),
+               first_hole_x_over_L_shortcut=ms["bed"].get("first_hole_x_over_L"))
     if not ((Path(ref_dir) / "bed_profile.csv").exists()
             and (Path(run_dir) / "bed_profile.csv").exists()):
         xr = fr = xs = fs = np.zeros(0)       # no profiles kept (older results): Zs,m only

@@ -36,7 +36,7 @@ scour_study:
     kn16_nohind: [hindrance, solid_fraction_max=0]
     kn16_expnone: [exposure, none]
     kn16_freeze: [freeze, "on"]
-    kn16_seed2: [noise, bed seed 2]
+    kn16_seed2: [noise, bed_seed_2]
     kn16_bed0p5L: [bed_extent, 0.5L]
     kn16_bed1p0L: [bed_extent, 1.0L]
   pairs:

@@ -26,7 +26,9 @@ def test_scores_against_xie_with_pareto(tmp_path):
     a = _run(tmp_path / "a", 0.0117, 400.0)       # -10 %, cheap
     b = _run(tmp_path / "b", 0.01404, 1600.0)     # +8 %, dear: on the front (lower error)
     c = _run(tmp_path / "c", 0.0091, 1600.0)      # -30 %, dear: dominated by a
-    rows = S.study([f"k=a={a}", f"k=b={b}", f"k=c={c}"], base="k=a")
+    rows = S.study([f"k=a={a}", f"k=b={b}", f"k=zeta=0.6={c}"], base="k=a")
+    assert rows[2]["value"] == "zeta=0.6"               # a value may hold '='
+
     assert rows[0]["error"] == pytest.approx(0.1, abs=1e-12)
     assert rows[0]["signed_error"] == pytest.approx(-0.1, abs=1e-12)
     assert rows[1]["change_vs_base"] == pytest.approx(0.2, abs=1e-12)

@@ -17,7 +17,7 @@ python -m benchmarks study_scour --out docs/studies/dem_scour_xie1.csv --base "s
   $(pt stiffness k_n/4 kn4) $(pt stiffness k_n/16 kn16) $(pt stiffness k_n/64 kn64) \
   $(pt damping zeta_n=0.1 kn16_zeta0.1) $(pt damping zeta_n=0.6 kn16_zeta0.6) \
   $(pt hindrance "solid_fraction_max=0" kn16_nohind) $(pt exposure none kn16_expnone) \
-  $(pt freeze on kn16_freeze) $(pt noise "bed seed 2" kn16_seed2) $(pt bed_extent 0.5L kn16_bed0p5L) $(pt bed_extent 1.0L kn16_bed1p0L)
+  $(pt freeze on kn16_freeze) $(pt noise bed_seed_2 kn16_seed2) $(pt bed_extent 0.5L kn16_bed0p5L) $(pt bed_extent 1.0L kn16_bed1p0L)
 python -m benchmarks study_shortcuts --out docs/studies/shortcuts_60T_dem.csv \
   --pair "k_n/16 vs the paper's k_n=$P,$R/kn16,$P/benchmark_sediment.tsv,$R/kn16/kn16.tsv" \
   --pair "freeze (defaults) vs all grains integrated=$R/kn16,$R/kn16_freeze,$R/kn16/kn16.tsv,$R/kn16_freeze/kn16_freeze.tsv" \
