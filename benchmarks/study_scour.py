@@ -56,6 +56,7 @@ def point(knob, value, run_dir, bench=None) -> dict:
         error=abs(signed), signed_error=signed,
         status="ok" if zs is not None else f"no Zs,m: {bed.get('Zs_reason')}",
         deepest_scour_x_over_L=bed.get("deepest_scour_x_over_L"),
+        first_hole_x_over_L=bed.get("first_hole_x_over_L"),      # the hole X3 tests
         deposition_x_over_L=bed.get("deposition_x_over_L"),
         pattern_period_over_L=bed.get("pattern_period_over_L"),
         X3=checks.get("X3_deepest_scour_in_L8_3L8"),
