@@ -79,12 +79,13 @@ if SCOUR:
         _fail(f"config key scour_study.base: {SCOUR['base']!r} is not one of scour_study.points")
 
     def _sc_run(s):
-        return f"results/analysis/{_sc_case}/{s},benchmarks_out/sediment/{_sc_case}/{s}.tsv"
+        """(analysis directory, sediment benchmark TSV) of set s."""
+        return f"results/analysis/{_sc_case}/{s}", f"benchmarks_out/sediment/{_sc_case}/{s}.tsv"
 
     def _scour_args():
         a = []
         for s, (knob, value) in SCOUR["points"].items():
-            a += ["--point", f"{knob}={value}={_sc_run(s)}"]
+            a += ["--point", f"{knob}={value}={','.join(_sc_run(s))}"]
         if SCOUR.get("base"):
             knob, value = SCOUR["points"][SCOUR["base"]]
             a += ["--base", f"{knob}={value}"]
@@ -93,7 +94,7 @@ if SCOUR:
     def _pair_args():
         a = []
         for label, (full, short) in (SCOUR.get("pairs") or {}).items():
-            r, s = _sc_run(full).split(","), _sc_run(short).split(",")
+            r, s = _sc_run(full), _sc_run(short)
             a += ["--pair", f"{label}={r[0]},{s[0]},{r[1]},{s[1]}"]
         return " ".join(shlex.quote(x) for x in a)
 
