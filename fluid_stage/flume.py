@@ -130,6 +130,14 @@ FLUME_SCHEMA = {
             "properties": {
                 "order": {"enum": [1, 2], "default": 1,
                           "description": "1 Biesel, 2 + Madsen (1971) second order"},
+                "height_gain": {"type": ["number", "object"], "minimum": 0.5, "maximum": 2.0,
+                                "default": 1.0,
+                                "description": "paddle height / case H (wave-height "
+                                               "calibration, as in a physical flume: the "
+                                               "stroke and the AWAS target are made for "
+                                               "gain * H so the incident wave reaching the "
+                                               "test section is H); a number, or {case: "
+                                               "number} (cases not named: 1)"},
                 "ramp": {"enum": ["cosine", "linear", "none"], "default": "cosine"},
                 "ramp_periods": dict(_NONNEG, default=2.0),
                 "absorption": {"enum": ["awas", "none"], "default": "awas"},
@@ -234,6 +242,7 @@ class FlumePlan:
     section: dict
     T: float
     H: float
+    paddle_H: float            # the height the paddle is driven for: height_gain * H
     h: float
     L: float
     k: float
@@ -268,6 +277,18 @@ def _grid_axis(lo, hi, step, name):
     return lo + step * np.arange(n)
 
 
+def paddle_height_gain(value, case_name: str) -> float:
+    """The wave-height calibration gain of ``case_name`` from ``flume.wavemaker.height_gain``:
+    a number for every case, or ``{case: number}`` (a case not named gets 1)."""
+    if isinstance(value, dict):
+        for name, v in value.items():
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0.5 <= v <= 2.0:
+                _err(f"flume.wavemaker.height_gain.{name} = {v!r}: allowed a number in "
+                     f"[0.5, 2.0]")
+        return float(value.get(case_name, 1.0))
+    return float(value)
+
+
 def make_plan(case_name: str, case: dict, section: dict | None) -> FlumePlan:
     """Validate the section and the case; resolve every default. Raises FlumeConfigError."""
     try:
@@ -293,24 +314,30 @@ def make_plan(case_name: str, case: dict, section: dict | None) -> FlumePlan:
     if abs(h / dp - round(h / dp)) > 1e-6:
         _err(f"flume.dp = {dp!r}: the depth h = {h} m is not a whole number of dp "
              f"({h / dp:.6g}); allowed dp = h/n")
-    stroke = wt.piston_stroke(H, T, h, g)
     wm = sec["wavemaker"]
-    x2 = wt.piston_second_order_amplitude(H, T, h, g) if wm["order"] == 2 else 0.0
+    gain = paddle_height_gain(wm["height_gain"], case_name)
+    H_paddle = gain * H
+    if not H_paddle < min(h, h_break):
+        _err(f"flume.wavemaker.height_gain = {wm['height_gain']!r}: the paddle height "
+             f"{gain:.4g} H = {H_paddle:.4g} m reaches the depth or the breaking limit; allowed "
+             f"gain < {min(h, h_break) / H:.4g} for case {case_name}")
+    stroke = wt.piston_stroke(H_paddle, T, h, g)
+    x2 = wt.piston_second_order_amplitude(H_paddle, T, h, g) if wm["order"] == 2 else 0.0
     excursion = 0.5 * stroke + abs(x2) + 1.0 * stroke        # target + AWAS bound (wavemaker)
     px = sec["paddle_x"]
-    paddle_x = default_paddle_x(T, H, h, dp, g) if px is None else float(px)
+    paddle_x = default_paddle_x(T, H_paddle, h, dp, g) if px is None else float(px)
     paddle_x = dp * round(paddle_x / dp)
     if paddle_x < L + 0.5 * stroke:
         _err(f"flume.paddle_x = {px!r}: the wavelength L = {L:.4g} m (T = {T} s, h = {h} m) does "
              f"not fit the flume (one wavelength of standing wave plus the half stroke "
              f"{0.5 * stroke:.4g} m is needed); allowed paddle_x >= {L + 0.5 * stroke:.4g} m "
-             f"(default {default_paddle_x(T, H, h, dp, g):.4g} m)")
+             f"(default {default_paddle_x(T, H_paddle, h, dp, g):.4g} m)")
     if paddle_x / dp > 20000:
         _err(f"flume.dp = {dp!r}: {paddle_x / dp:.0f} spacings along the flume; allowed <= 20000")
     coefh = sec["physics"]["coefh"]
     h_sph = coefh * dp
     layers = wall_layers_for(coefh)
-    wall_top = dp * math.ceil((h + 2 * H) / dp - 1e-9) + 2 * dp
+    wall_top = dp * math.ceil((h + 2 * max(H, H_paddle)) / dp - 1e-9) + 2 * dp
     dist = wm["awas_gauge_distance"]
     front_limit = paddle_x - 0.5 * stroke - abs(x2) - 2 * h_sph   # seaward end of clear water
     if wm["awas_gauge"] == "follow":
@@ -393,6 +420,7 @@ def make_plan(case_name: str, case: dict, section: dict | None) -> FlumePlan:
     sec_resolved = copy.deepcopy(sec)
     sec_resolved["paddle_x"] = paddle_x
     sec_resolved["wavemaker"]["awas_gauge_distance"] = awas_d
+    sec_resolved["wavemaker"]["height_gain"] = gain
     sec_resolved["grid"].update(x_max=float(grid_x[-1]), z_max=float(grid_z[-1]), dx=dx, dz=dz)
     sec_resolved["gauges"] = [float(v) for v in gauge_x]
     sec_resolved["probes"] = [[float(a), float(b)] for a, b in probes]
@@ -403,7 +431,8 @@ def make_plan(case_name: str, case: dict, section: dict | None) -> FlumePlan:
         check_options(opt)
     except ValueError as e:
         raise FlumeConfigError(f"flume: {e}") from None
-    return FlumePlan(case_name=case_name, case=case, section=sec_resolved, T=T, H=H, h=h, L=L,
+    return FlumePlan(case_name=case_name, case=case, section=sec_resolved, T=T, H=H,
+                     paddle_H=H_paddle, h=h, L=L,
                      k=k, omega=omega, dp=dp, paddle_x=paddle_x, wall_top=wall_top,
                      layers=layers, excursion=excursion, grid_x=grid_x, grid_z=grid_z,
                      gauge_x=gauge_x, probe_x=probe_x, probe_z=probe_z,
@@ -471,7 +500,8 @@ def build_flume(plan: FlumePlan, threads=None):
 def make_wavemaker(plan: FlumePlan):
     from fluid_stage.wavemaker import PistonWavemaker
     wm = plan.section["wavemaker"]
-    return PistonWavemaker(H=plan.H, T=plan.T, h=plan.h, order=wm["order"], ramp=wm["ramp"],
+    return PistonWavemaker(H=plan.paddle_H, T=plan.T, h=plan.h, order=wm["order"],
+                           ramp=wm["ramp"],
                            ramp_periods=wm["ramp_periods"], absorption=wm["absorption"],
                            gauge_distance=plan.awas_gauge_distance,
                            drift_periods=wm["drift_periods"], drift_filter=wm["drift_filter"],
@@ -485,6 +515,7 @@ def file_attributes(plan: FlumePlan, opt, wavemaker, info, config) -> dict:
     p = plan
     attrs = dict(
         wave_T=p.T, wave_H=p.H, wave_h=p.h, wave_L=p.L, wave_k=p.k,
+        paddle_H=p.paddle_H, paddle_height_gain=p.paddle_H / p.H,
         dp=p.dp, h_sph=opt.smoothing_length, c0=opt.sound_speed,
         solver_options=opt.as_dict(), paddle_x=p.paddle_x,
         spinup_periods=int(p.section["run"]["spinup_periods"]),

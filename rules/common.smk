@@ -52,6 +52,12 @@ def source_hash(*packages):
     return h.hexdigest()[:16]
 
 
+def case_names(cfg):
+    """Every case name the cases file (with case_overrides) defines."""
+    cases = yaml.safe_load(Path(cfg["cases_file"]).read_text())["cases"]
+    return sorted(deep_merge(cases, cfg.get("case_overrides") or {}))
+
+
 def load_cases(cfg):
     path = Path(cfg["cases_file"])
     if not path.exists():

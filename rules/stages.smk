@@ -17,6 +17,7 @@ def _fail(msg):
 
 try:
     CASES = load_cases(config)
+    ALL_CASE_NAMES = case_names(config)
     SETS = sediment_sets(config)
     SET_KEYS = set_workflow_keys(config)
 except (ConfigError, SedimentConfigError) as e:
@@ -60,6 +61,27 @@ def fluid_path(case):
     return f"results/fluid_closed/{case}-lh{short_hash(NBS_PARAMS)}.nc"
 
 
+def flume_section_for(case):
+    """fluid.wcsph for one case: a per-case wavemaker.height_gain mapping becomes that case's
+    number, and is dropped where it is 1 (the default), so a gain given for one case leaves
+    every other case's fluid config, and its cached fluid file, as it was."""
+    sec = json.loads(json.dumps(FLUID["wcsph"]))
+    gain = (sec.get("wavemaker") or {}).get("height_gain")
+    if isinstance(gain, dict):
+        unknown = sorted(set(gain) - set(ALL_CASE_NAMES))
+        if unknown:
+            _fail(f"config key fluid.wcsph.wavemaker.height_gain: unknown case(s) {unknown}; "
+                  f"known cases: {', '.join(sorted(ALL_CASE_NAMES))}")
+        g = gain.get(case, 1.0)
+        if g == 1.0:
+            del sec["wavemaker"]["height_gain"]
+            if not sec["wavemaker"]:
+                del sec["wavemaker"]
+        else:
+            sec["wavemaker"]["height_gain"] = g
+    return sec
+
+
 def _check_fluid(case):
     if FLUID["source"] == "file":
         from field_contract import FieldFileError, check_case_matches, check_field_file
@@ -79,7 +101,7 @@ def _check_fluid(case):
     else:
         from fluid_stage.flume import FlumeConfigError, make_plan as make_flume_plan
         try:
-            make_flume_plan(case, CASES[case], FLUID["wcsph"])
+            make_flume_plan(case, CASES[case], flume_section_for(case))
         except FlumeConfigError as e:
             _fail(f"fluid.config: {e}")
 
@@ -172,7 +194,8 @@ def stage_config_file(stage, name, cfg, fmt="yaml"):
 def fluid_stage_config(case):
     if FLUID["source"] == "analytic":
         return {"analytic": FLUID["analytic"], "cases": {case: CASES[case]}}
-    return {"flume": FLUID["wcsph"], "cases": {case: CASES[case]}}
+    return {"flume": flume_section_for(case), "cases": {case: CASES[case]}}
+
 
 
 FLUID_CFG = ({c: stage_config_file("fluid", c, fluid_stage_config(c)) for c in CASES}

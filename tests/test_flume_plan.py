@@ -88,9 +88,13 @@ def test_particles_fill_the_flume_and_the_piston_is_body_0():
     ({"physics": {"kernel": "gauss"}}, "xie1", "flume.physics.kernel = 'gauss'"),
     ({"wavemaker": {"absorption": "yes"}}, "xie1", "flume.wavemaker.absorption"),
     ({"bogus": 1}, "xie1", "flume.bogus"),
+    ({"wavemaker": {"height_gain": 3.0}}, "xie1", "flume.wavemaker.height_gain = 3.0"),
+    ({"wavemaker": {"height_gain": {"xie1": "big"}}}, "xie1",
+     "flume.wavemaker.height_gain.xie1 = 'big'"),
+    ({"wavemaker": {"height_gain": 1.5}}, "steep", "the paddle height 1.5 H"),   # > Miche
 ])
 def test_bad_input_one_clear_error_naming_the_key(section, case, fragment):
-    extra = {"bad_H": {"T": 1.17, "H": 0.35, "h": 0.30}}
+    extra = {"bad_H": {"T": 1.17, "H": 0.35, "h": 0.30}, "steep": {"T": 1.17, "H": 0.15, "h": 0.30}}
     with pytest.raises(F.FlumeConfigError) as e:
         from fluid_stage.analytic import load_cases, wave_case
         F.make_plan(case, wave_case(case, load_cases(None, extra)), section)
@@ -146,3 +150,21 @@ def test_awas_gauge_follows_the_face_clear_of_the_piston_kernel_support():
     assert q.awas_gauge_distance == pytest.approx(0.5 * S + 5 * q.dp)
     with pytest.raises(F.FlumeConfigError, match="awas_gauge_distance = 0.02"):
         _plan("xie2", wavemaker={"awas_gauge_distance": 0.02})
+
+
+def test_height_gain_drives_the_paddle_for_gain_times_H_and_keeps_the_case_H():
+    """Wave-height calibration (flume.wavemaker.height_gain): the Biesel stroke (REFERENCE G1,
+    linear in H) and the AWAS target are those of gain * H; the case's H, against which the
+    validation scores the wave, is unchanged. A {case: gain} mapping gives unnamed cases 1."""
+    base = _plan("xie4")
+    cal = _plan("xie4", wavemaker={"height_gain": 1.12})
+    assert cal.H == base.H and math.isclose(cal.paddle_H, 1.12 * base.H, rel_tol=1e-12)
+    wb, wc = F.make_wavemaker(base), F.make_wavemaker(cal)
+    assert math.isclose(wc.stroke, 1.12 * wb.stroke, rel_tol=1e-12)
+    assert math.isclose(wc.target_elevation(3.0, 0.1), 1.12 * wb.target_elevation(3.0, 0.1),
+                        rel_tol=1e-12)
+    assert cal.section["wavemaker"]["height_gain"] == 1.12
+    mapped = {"wavemaker": {"height_gain": {"xie4": 1.12, "xie3": 1.08}}}
+    assert math.isclose(_plan("xie4", **mapped).paddle_H, cal.paddle_H, rel_tol=1e-12)
+    assert _plan("xie1", **mapped).paddle_H == _plan("xie1").H
+    assert _plan("xie1", **mapped).section["wavemaker"]["height_gain"] == 1.0

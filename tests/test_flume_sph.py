@@ -62,6 +62,19 @@ def test_coarse_flume_generates_the_wave_and_writes_the_contract(tmp_path):
     assert s["python_overhead_fraction"] < 0.5
     assert s["steps_per_chunk"] > 3
 
+    # wave-height calibration: with height_gain 1.5 the same trough is 1.5 times deeper (linear
+    # wavemaker theory, REFERENCE G1: eta ~ stroke ~ H; +-15 %, coarse: H/dp = 2 and 3)
+    cal = F.plan_from_args(None, "xie1", dict(COARSE, wavemaker={
+        "ramp_periods": 0.5, "absorption": "none", "height_gain": 1.5}))
+    out2 = tmp_path / "coarse_gain.nc"
+    F.run_flume(cal, out2, threads=1)
+    with netCDF4.Dataset(out2) as ds:
+        ds.set_auto_mask(False)
+        e2 = ds["eta_history"][:][:, int(np.argmin(np.abs(ds["gauge_x"][:] - (cal.paddle_x - 0.5))))]
+        assert math.isclose(float(ds.getncattr("paddle_height_gain")), 1.5)
+        assert math.isclose(float(ds.getncattr("wave_H")), plan.H)
+    assert 1.5 * 0.85 < e2.min() / e.min() < 1.5 * 1.15
+
 
 def test_paddle_particles_follow_the_command_and_mass_is_conserved():
     plan = F.plan_from_args(None, "xie1", COARSE)

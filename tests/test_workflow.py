@@ -241,3 +241,30 @@ def test_bad_scour_study_and_set_extent_are_refused(workdir):
          r"sediment.sets.a.bed_extent_wavelengths = -1 is not allowed")
     _bad(workdir, {"scour_study": {"case": "xie1", "points": {"zz": ["k", "v"]}}},
          r"scour_study: set 'zz' is not a sediment set")
+
+
+def test_height_gain_for_one_case_leaves_the_other_cases_fluid_configs_as_they_were(workdir):
+    """config/height_calibration.yaml gives xie3 and xie4 a paddle height gain: their fluid
+    configs carry it as a number, and xie1/xie2's stay byte-identical (no fluid rerun)."""
+    fluid_cfgs = workdir / "results" / "configs" / "fluid"
+    r = _snakemake(workdir, "-n", "--configfile", "config/paper.yaml")
+    assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
+    before = {p.name: p.read_text() for p in fluid_cfgs.glob("*.yaml")}
+    r = _snakemake(workdir, "-n", "--configfile", "config/paper.yaml",
+                   "config/height_calibration.yaml")
+    assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
+    after = {p.name: p.read_text() for p in fluid_cfgs.glob("*.yaml")}
+    assert after["xie1.yaml"] == before["xie1.yaml"] and after["xie2.yaml"] == before["xie2.yaml"]
+    gains = {c: yaml.safe_load(after[f"{c}.yaml"])["flume"]["wavemaker"]["height_gain"]
+             for c in ("xie3", "xie4")}
+    assert gains == {"xie3": 1.076, "xie4": 1.121}
+    assert "height_gain" not in before["xie3.yaml"]
+
+
+def test_bad_height_gain_is_refused(workdir):
+    _bad(workdir, {"fluid.source": "wcsph",
+                   "fluid.wcsph": {"wavemaker": {"height_gain": {"xie9": 1.1}}}},
+         r"height_gain: unknown case.*xie9")
+    _bad(workdir, {"fluid.source": "wcsph",
+                   "fluid.wcsph": {"wavemaker": {"height_gain": {"xie1": 5}}}},
+         r"flume.wavemaker.height_gain = 5")
