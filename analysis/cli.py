@@ -74,7 +74,26 @@ def _parser():
                    help="first period fitted (default: the analysis option's default, "
                         "analysis/io.py OPTIONS_SCHEMA; config/paper.yaml uses 2)")
     f.add_argument("--out", help="JSON file (default: stdout)")
+    nb = sub.add_parser("near-bed", help="near-bed first harmonic and mean of u of fluid files "
+                                         "against linear theory and Longuet-Higgins")
+    nb.add_argument("--fluid", nargs="+", required=True, help="fluid-field files (with u_cycle)")
+    nb.add_argument("--heights", nargs="+", type=float, required=True, help="z above the bed [m]")
+    nb.add_argument("--x-over-L", nargs="+", type=float, default=None,
+                    help="positions x/L (default: 0.05 .. 0.45, analysis/near_bed.py)")
+    nb.add_argument("--out", required=True, help="CSV file")
     return p
+
+
+def cmd_near_bed(args):
+    from .near_bed import DEFAULT_X_OVER_L, near_bed_forcing, write_rows
+    rows = []
+    for path in args.fluid:
+        rows += near_bed_forcing(path, args.heights, args.x_over_L or DEFAULT_X_OVER_L)
+    write_rows(rows, args.out)
+    for r in rows:
+        print(f"{Path(r['file']).name} ({r['source']}) z {r['z'] * 1e3:5.1f} mm x/L {r['x_over_L']:.3f}: "
+              f"amp {r['amp']:.4f} m/s = {r['amp_ratio']:.3f} of theory; mean {r['mean'] * 1e3:+.2f} "
+              f"mm/s (Longuet-Higgins {r['mean_theory'] * 1e3:+.2f})")
 
 
 def cmd_scour_fit(args):
@@ -212,7 +231,8 @@ def cmd_synthetic(args):
 
 
 COMMANDS = {"case": cmd_case, "table": cmd_table, "export-paraview": cmd_export, "animate": cmd_animate,
-            "bedflux": cmd_bedflux, "synthetic": cmd_synthetic, "scour-fit": cmd_scour_fit}
+            "bedflux": cmd_bedflux, "synthetic": cmd_synthetic, "scour-fit": cmd_scour_fit,
+            "near-bed": cmd_near_bed}
 
 
 def main(argv=None):

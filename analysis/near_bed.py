@@ -1,0 +1,85 @@
+"""Near-bed forcing of a fluid-field file: what the sediment is driven by, row by row.
+
+For each requested height z above the bed and position x/L, from the phase-averaged cycle
+(`u_cycle`, DESIGN §4) of the file alone:
+
+* ``amp``: first-harmonic amplitude of u, 2 |mean_phase(u e^(-i 2 pi phase/n))|;
+* ``amp_theory``: linear standing-wave theory's near-bed amplitude at x for the file's wave
+  (its H, T, h attributes; REFERENCE §1): H omega |sin kx| / sinh kh
+  (:func:`analysis.wave_theory.near_bed_velocity_amplitude`);
+* ``mean``: the period-mean u (the steady streaming the grains feel), and ``mean_theory``: the
+  Longuet-Higgins edge drift at x (REFERENCE §2, :func:`analysis.wave_theory.longuet_higgins_streaming`).
+
+The grid row nearest each height is used (its z is reported). Used to compare two fields that
+drive the same DEM differently (docs/results.md, the test-3 diagnostics): a sediment flux that
+goes as u^3 or steeper turns a few per cent of amplitude into ten or more of scour.
+
+CLI: ``python -m analysis near-bed --fluid A.nc [B.nc ...] --heights 0.004 0.01 0.03
+[--x-over-L 0.125 0.25 ...] --out forcing.csv``.
+"""
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import numpy as np
+
+from . import wave_theory as wt
+from .io import AnalysisInputError, open_fluid
+
+DEFAULT_X_OVER_L = (0.05, 0.1, 0.125, 0.15, 0.2, 0.25, 0.3, 0.35, 0.375, 0.4, 0.45)
+COLUMNS = ("file", "source", "z", "x", "x_over_L", "amp", "amp_theory", "amp_ratio", "mean",
+           "mean_theory")
+
+
+def near_bed_forcing(path, heights, x_over_L=DEFAULT_X_OVER_L):
+    """Rows (dicts with COLUMNS) of the near-bed first harmonic and mean of u in ``path``."""
+    fl = open_fluid(path)
+    try:
+        if not fl.has_cycle:
+            raise AnalysisInputError(f"near-bed: {path}: the file has no u_cycle (needed for the "
+                                     f"first harmonic and the period mean)")
+        s = fl.summary
+        H, T, h = float(s["wave_H"]), float(s["wave_T"]), float(s["wave_h"])
+        L = wt.wavelength(T, h)
+        uc = np.asarray(np.ma.filled(fl.ds["u_cycle"][:], np.nan), dtype=np.float64)
+        n = uc.shape[0]
+        phase = np.exp(-2j * np.pi * np.arange(n) / n)
+        rows = []
+        for zq in heights:
+            if not fl.z[0] <= zq <= fl.z[-1]:
+                raise AnalysisInputError(f"near-bed: --heights {zq}: outside the grid's z "
+                                         f"[{fl.z[0]:.4g}, {fl.z[-1]:.4g}] m of {path}")
+            iz = int(np.argmin(np.abs(fl.z - zq)))
+            row_u = uc[:, iz, :]
+            amp = 2.0 * np.abs((row_u * phase[:, None]).mean(axis=0))
+            mean = row_u.mean(axis=0)
+            for f in x_over_L:
+                xq = f * L
+                if not fl.x[0] <= xq <= fl.x[-1]:
+                    raise AnalysisInputError(f"near-bed: --x-over-L {f}: x = {xq:.4g} m is "
+                                             f"outside the grid's x of {path}")
+                ix = int(np.argmin(np.abs(fl.x - xq)))
+                x = float(fl.x[ix])
+                a_th = abs(float(wt.near_bed_velocity_amplitude(x, H, T, h)))
+                rows.append(dict(file=str(path), source=str(s.get("source", "")),
+                                 z=float(fl.z[iz]), x=x, x_over_L=x / L, amp=float(amp[ix]),
+                                 amp_theory=a_th,
+                                 amp_ratio=float(amp[ix]) / a_th if a_th > 0 else float("nan"),
+                                 mean=float(mean[ix]),
+                                 mean_theory=float(wt.longuet_higgins_streaming(x, H, T, h))))
+        return rows
+    finally:
+        fl.close()
+
+
+def write_rows(rows, out):
+    out = Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = out.with_suffix(out.suffix + ".part")
+    with tmp.open("w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=COLUMNS)
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in r.items()})
+    tmp.replace(out)

@@ -1,0 +1,52 @@
+"""analysis.near_bed (python -m analysis near-bed) on a field with a known answer: the linear
+standing wave (REFERENCE §1) plus 0.7 x the Longuet-Higgins drift (REFERENCE §2), uniform in z.
+The first harmonic of u at height z is H w cosh(kz) |sin kx| / sinh(kh), so its ratio to the
+near-bed theory is cosh(kz); the period mean is 0.7 x the drift. Sampled on 20 phases, both are
+exact to round-off (float32 in the file: 1e-5 relative)."""
+import csv
+import math
+
+import numpy as np
+import pytest
+
+from analysis import synthetic, wave_theory as wt
+from analysis.cli import main
+from analysis.io import AnalysisInputError
+from analysis.near_bed import near_bed_forcing
+
+CASE = {"name": "xie3", "T": 1.53, "H": 0.055, "h": 0.30}
+
+
+@pytest.fixture(scope="module")
+def field(tmp_path_factory):
+    T, H, h = CASE["T"], CASE["H"], CASE["h"]
+    L = wt.wavelength(T, h)
+    x = np.arange(0.0, 0.6 * L, 0.01)
+    z = np.arange(0.0, h + 0.0001, 0.005)
+    times = np.arange(0, 41) * T / 20
+    path = tmp_path_factory.mktemp("nb") / "field.nc"
+    return synthetic.write_fluid_file(
+        path, CASE, x, z, times, mean_u=lambda X, Z: 0.7 * wt.longuet_higgins_streaming(X, H, T, h),
+        converged=(0.0, 2 * T), cycle_phases=20)
+
+
+def test_known_amplitude_and_mean_flow(field):
+    T, H, h = CASE["T"], CASE["H"], CASE["h"]
+    k = wt.wavenumber(T, h)
+    rows = near_bed_forcing(field, [0.005, 0.03], (0.125, 0.2, 0.25, 0.375))
+    assert len(rows) == 8
+    for r in rows:
+        assert r["amp_ratio"] == pytest.approx(math.cosh(k * r["z"]), rel=1e-5)
+        assert r["mean"] == pytest.approx(0.7 * r["mean_theory"], rel=1e-5, abs=1e-8)
+    node = [r for r in rows if abs(r["x_over_L"] - 0.25) < 0.01 and r["z"] == pytest.approx(0.005)]
+    assert node and node[0]["amp_theory"] == pytest.approx(H * 2 * math.pi / T / math.sinh(k * h),
+                                                           rel=1e-3)
+
+
+def test_cli_writes_the_csv_and_refuses_bad_heights(field, tmp_path, capsys):
+    out = tmp_path / "nb.csv"
+    assert main(["near-bed", "--fluid", str(field), "--heights", "0.01", "--out", str(out)]) in (0, None)
+    rows = list(csv.DictReader(out.open()))
+    assert len(rows) == 11 and rows[0]["source"] == "analytic"
+    with pytest.raises(AnalysisInputError, match="--heights 5.0: outside"):
+        near_bed_forcing(field, [5.0])
