@@ -18,6 +18,8 @@ flume:
                             # Verlet (one evaluation per step) is stable only to CFL 0.2
   wavemaker:
     order: 1                # 2 adds the Madsen (1971) second-order paddle correction
+    height_gain: 1.0        # paddle height / H (wave-height calibration; a number or {case: gain}:
+                            # config/height_calibration.yaml, docs/flume.md)
     ramp: cosine
     ramp_periods: 2
     absorption: awas        # AWAS active absorption at the paddle
