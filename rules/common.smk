@@ -52,18 +52,22 @@ def source_hash(*packages):
     return h.hexdigest()[:16]
 
 
-def case_names(cfg):
-    """Every case name the cases file (with case_overrides) defines."""
-    cases = yaml.safe_load(Path(cfg["cases_file"]).read_text())["cases"]
-    return sorted(deep_merge(cases, cfg.get("case_overrides") or {}))
-
-
-def load_cases(cfg):
+def _all_cases(cfg):
+    """Every case the cases file defines, with case_overrides merged."""
     path = Path(cfg["cases_file"])
     if not path.exists():
         raise ConfigError(f"config key cases_file: {cfg['cases_file']!r} does not exist")
     cases = yaml.safe_load(path.read_text())["cases"]
-    cases = deep_merge(cases, cfg.get("case_overrides") or {})
+    return deep_merge(cases, cfg.get("case_overrides") or {})
+
+
+def case_names(cfg):
+    """Every case name the cases file (with case_overrides) defines."""
+    return sorted(_all_cases(cfg))
+
+
+def load_cases(cfg):
+    cases = _all_cases(cfg)
     for name in cfg["cases"]:
         if name not in cases:
             raise ConfigError(f"config key cases: unknown case {name!r}; known cases: "
