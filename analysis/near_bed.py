@@ -53,6 +53,8 @@ def near_bed_forcing(path, heights, x_over_L=DEFAULT_X_OVER_L):
             iz = int(np.argmin(np.abs(fl.z - zq)))
             row_u = uc[:, iz, :]
             amp = 2.0 * np.abs((row_u * phase[:, None]).mean(axis=0))
+            # the plain phase mean, not streaming.cycle_mean: its wet mask (fraction >= 0.9 at
+            # every phase) blanks the SPH's lowest rows, which the DEM samples all the same
             mean = row_u.mean(axis=0)
             for f in x_over_L:
                 xq = f * L
