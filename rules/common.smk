@@ -118,8 +118,10 @@ def sediment_sets(cfg):
 
 # Keys a sediment set may carry besides dotted keys of sediment.config: case-scaled workflow
 # settings that otherwise hold for the whole run (sediment.<key>), e.g. a bed-extent study in one
-# config: {kn16_bed1p0L: {contact.dt: 1.8e-5, bed_extent_wavelengths: 1.0}}.
-SET_WORKFLOW_KEYS = ("bed_extent_wavelengths",)
+# config: {kn16_bed1p0L: {contact.dt: 1.8e-5, bed_extent_wavelengths: 1.0}}, or a long record
+# beside the 60 T one on the same fluid file: {kn16_180T: {contact.dt: 1.8e-5, duration_periods: 180}}.
+SET_WORKFLOW_KEYS = ("bed_extent_wavelengths", "duration_periods")
+_SET_WORKFLOW_UNITS = {"bed_extent_wavelengths": "wavelengths", "duration_periods": "wave periods"}
 
 
 def set_workflow_keys(cfg):
@@ -132,7 +134,7 @@ def set_workflow_keys(cfg):
                 if v is not None and (isinstance(v, bool) or not isinstance(v, (int, float))
                                       or v <= 0):
                     raise ConfigError(f"config key sediment.sets.{name}.{key} = {v!r} is not "
-                                      f"allowed: a number > 0 (wavelengths) or null")
+                                      f"allowed: a number > 0 ({_SET_WORKFLOW_UNITS[key]}) or null")
                 out.setdefault(name, {})[key] = v
     return out
 

@@ -106,6 +106,12 @@ def _check_fluid(case):
             _fail(f"fluid.config: {e}")
 
 
+def set_duration_periods(sed):
+    """DEM record of set `sed` in wave periods: the set's own duration_periods, else
+    sediment.duration_periods (None: the sediment config's fluid.duration as given)."""
+    return SET_KEYS.get(sed, {}).get("duration_periods", SED["duration_periods"])
+
+
 def sediment_config(case, sed):
     """Stage config of sediment set `sed` for `case`: case, bed extent and duration injected."""
     c = json.loads(json.dumps(SETS[sed]))
@@ -114,8 +120,9 @@ def sediment_config(case, sed):
     extent = SET_KEYS.get(sed, {}).get("bed_extent_wavelengths", SED["bed_extent_wavelengths"])
     if extent:
         c["bed"]["x1"] = round(c["bed"]["x0"] + extent * cs["L"], 4)
-    if SED["duration_periods"]:
-        c["fluid"]["duration"] = SED["duration_periods"] * cs["T"]
+    periods = set_duration_periods(sed)
+    if periods:
+        c["fluid"]["duration"] = periods * cs["T"]
     if SED["snapshots_per_period"]:
         c.setdefault("output", {})["snapshot_interval"] = cs["T"] / SED["snapshots_per_period"]
         c["output"]["diag_interval"] = cs["T"] / (10 * SED["snapshots_per_period"])
@@ -154,8 +161,11 @@ def analysis_case_json(case):
         out["L"] = c["L_xie"]
     if "Zs_measured" in c:
         out["measured_Zs_m"] = c["Zs_measured"]
-    if SED["duration_periods"]:
-        out["simulation_periods"] = SED["duration_periods"]
+    # the record length, when every set has the same one (a set's own length is in its metrics:
+    # duration_periods, read from the sediment file)
+    periods = {set_duration_periods(sed) for sed in SETS}
+    if len(periods) == 1 and None not in periods:
+        out["simulation_periods"] = periods.pop()
     return out
 
 

@@ -236,9 +236,35 @@ def test_scour_study_target_and_per_set_bed_extent(workdir):
     assert (res / "studies/shortcuts_xie1.csv").read_text().count("\n") == 2
 
 
+def test_per_set_duration_puts_a_long_record_beside_the_short_one_on_one_fluid(workdir):
+    """A set's own duration_periods sets the DEM record (fluid.duration = periods x T) for that
+    set only, on the same fluid and bed; the case summary carries simulation_periods only when
+    every set has the same record."""
+    T = 1.17                                         # xie1, paper Table 2
+    cfg = json.loads(json.dumps(TINY))
+    cfg["sediment"]["duration_periods"] = 1
+    cfg["sediment"]["sets"] = {"short": {}, "long": {"duration_periods": 3}}
+    name = _write_cfg(workdir, cfg, "long.yaml")
+    r = _snakemake(workdir, "-n", "--configfile", name)
+    assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
+    done = _job_counts(r.stdout + r.stderr)
+    assert done.get("fluid") == 1 and done.get("bed") == 1 and done.get("sediment") == 2, done
+    res = workdir / "results" / "configs"
+    dur = {s: yaml.safe_load((res / f"sediment/xie1-{s}.yaml").read_text())["fluid"]["duration"]
+           for s in ("short", "long")}
+    assert dur == {"short": pytest.approx(T), "long": pytest.approx(3 * T)}
+    assert "simulation_periods" not in json.loads((res / "case/xie1.json").read_text())
+    cfg["sediment"]["sets"] = {"short": {}, "also_short": {"duration_periods": 1}}
+    r = _snakemake(workdir, "-n", "--configfile", _write_cfg(workdir, cfg, "same.yaml"))
+    assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
+    assert json.loads((res / "case/xie1.json").read_text())["simulation_periods"] == 1
+
+
 def test_bad_scour_study_and_set_extent_are_refused(workdir):
     _bad(workdir, {"sediment.sets": {"a": {"bed_extent_wavelengths": -1}}},
          r"sediment.sets.a.bed_extent_wavelengths = -1 is not allowed")
+    _bad(workdir, {"sediment.sets": {"a": {"duration_periods": "long"}}},
+         r"sediment.sets.a.duration_periods = 'long' is not allowed: a number > 0 \(wave periods\)")
     _bad(workdir, {"scour_study": {"case": "xie1", "points": {"zz": ["k", "v"]}}},
          r"scour_study: set 'zz' is not a sediment set")
 

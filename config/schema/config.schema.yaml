@@ -93,7 +93,7 @@ properties:
       sets:
         type: [object, "null"]
         default: null
-        description: "named sediment variants, each a mapping of dotted keys of sediment.config to values (and optionally bed_extent_wavelengths, which then overrides sediment.bed_extent_wavelengths for that set); null: one set 'base' (none when a sweep is given)"
+        description: "named sediment variants, each a mapping of dotted keys of sediment.config to values (and optionally bed_extent_wavelengths or duration_periods, which then override sediment.bed_extent_wavelengths or sediment.duration_periods for that set); null: one set 'base' (none when a sweep is given)"
   sweep:
     type: [object, "null"]
     default: null
