@@ -120,22 +120,39 @@ def sediment_sets(cfg):
 # settings that otherwise hold for the whole run (sediment.<key>), e.g. a bed-extent study in one
 # config: {kn16_bed1p0L: {contact.dt: 1.8e-5, bed_extent_wavelengths: 1.0}}, or a long record
 # beside the 60 T one on the same fluid file: {kn16_180T: {contact.dt: 1.8e-5, duration_periods: 180}}.
-SET_WORKFLOW_KEYS = ("bed_extent_wavelengths", "duration_periods")
+# `extends: <set>` makes a set's DEM run continue that set's finished run (sediment_stage run
+# --extend-from) instead of starting over: {kn16_180T: {contact.dt: 1.8e-5, duration_periods: 180,
+# extends: kn16}} costs the 120 T beyond kn16's 60 T only.
+SET_WORKFLOW_KEYS = ("bed_extent_wavelengths", "duration_periods", "extends")
 _SET_WORKFLOW_UNITS = {"bed_extent_wavelengths": "wavelengths", "duration_periods": "wave periods"}
 
 
 def set_workflow_keys(cfg):
     """{set name: {workflow key: value}} of the sets that override one (SET_WORKFLOW_KEYS)."""
     out = {}
-    for name, overrides in (cfg["sediment"].get("sets") or {}).items():
+    sets = cfg["sediment"].get("sets") or {}
+    for name, overrides in sets.items():
         for key in SET_WORKFLOW_KEYS:
             if key in (overrides or {}):
                 v = overrides[key]
-                if v is not None and (isinstance(v, bool) or not isinstance(v, (int, float))
-                                      or v <= 0):
+                if key == "extends":
+                    if v not in sets or v == name:
+                        raise ConfigError(f"config key sediment.sets.{name}.extends = {v!r} is not "
+                                          f"allowed: the name of another set of sediment.sets "
+                                          f"({', '.join(n for n in sets if n != name) or 'none'})")
+                elif v is not None and (isinstance(v, bool) or not isinstance(v, (int, float))
+                                        or v <= 0):
                     raise ConfigError(f"config key sediment.sets.{name}.{key} = {v!r} is not "
                                       f"allowed: a number > 0 ({_SET_WORKFLOW_UNITS[key]}) or null")
                 out.setdefault(name, {})[key] = v
+    for name in out:                                 # no chain of extensions may loop
+        seen, cur = [name], out[name].get("extends")
+        while cur is not None:
+            if cur in seen:
+                raise ConfigError(f"config key sediment.sets.{name}.extends: the sets extend "
+                                  f"each other in a loop ({' -> '.join(seen + [cur])})")
+            seen.append(cur)
+            cur = out.get(cur, {}).get("extends")
     return out
 
 

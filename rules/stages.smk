@@ -135,6 +135,30 @@ def sediment_config(case, sed):
         _fail(f"sediment set {sed!r}, case {case!r}: {e}")
 
 
+def extension_base(sed):
+    """The set whose finished run set `sed` continues (its `extends` key), or None."""
+    return SET_KEYS.get(sed, {}).get("extends")
+
+
+def _check_extension(case, sed):
+    """A set that extends another must have its configuration but a longer record (checked
+    again, with the files, by sediment_stage run --extend-from)."""
+    from sediment_stage.run import changed_keys, config_sans_duration
+    base = extension_base(sed)
+    if base is None:
+        return
+    a, b = sediment_config(case, base), sediment_config(case, sed)
+    if config_sans_duration(a) != config_sans_duration(b):
+        diff = changed_keys(json.loads(config_sans_duration(a)), json.loads(config_sans_duration(b)))
+        _fail(f"config key sediment.sets.{sed}.extends = {base!r}: set {sed!r} differs from "
+              f"{base!r} in {', '.join(diff)} (case {case}); an extension may change the "
+              f"duration only")
+    if b["fluid"]["duration"] <= a["fluid"]["duration"]:
+        _fail(f"config key sediment.sets.{sed}.extends = {base!r}: set {sed!r} runs "
+              f"{b['fluid']['duration']:g} s, not longer than {base!r}'s {a['fluid']['duration']:g} s "
+              f"(case {case}); allowed: a longer duration_periods")
+
+
 BED_KEYS = ("grain", "contact", "bed", "health")
 
 
@@ -151,6 +175,7 @@ BEDS = {}
 for _case in CASES:
     _check_fluid(_case)
     for _sed in SETS:
+        _check_extension(_case, _sed)
         BEDS.setdefault(bed_name(_case, _sed), bed_config(_case, _sed))
 
 
@@ -280,12 +305,17 @@ rule sediment:
         cfg=lambda w: SED_CFG[(w.case, w.sed)],
         fluid=lambda w: fluid_path(w.case),
         bed=lambda w: f"results/bed/{bed_name(w.case, w.sed)}.nc",
+        # the finished run this set continues (`extends`), none otherwise
+        base=lambda w: ([f"results/sediment/{w.case}/{extension_base(w.sed)}.nc"]
+                        if extension_base(w.sed) else []),
     output:
         "results/sediment/{case}/{sed}.nc",
     params:
         cfg=lambda w: sediment_config(w.case, w.sed),
         src=SED_SRC,
         threads=THREADS["sediment"],      # the configured count (see rule bed)
+        extend_flag=lambda w: (f"--extend-from results/sediment/{w.case}/{extension_base(w.sed)}.nc"
+                          if extension_base(w.sed) else ""),
     log:
         "logs/sediment/{case}/{sed}.log",
     benchmark:
@@ -295,7 +325,7 @@ rule sediment:
         # --resume-auto: a killed job restarts from its last checkpoint (every
         # output.checkpoint_interval wall seconds) if configuration and inputs are the same
         "{PY} -m sediment_stage run --config {input.cfg} --fluid {input.fluid} --bed {input.bed} "
-        "--out {output} --threads {params.threads} --resume-auto 2> {log}"
+        "--out {output} --threads {params.threads} --resume-auto {params.extend_flag} 2> {log}"
 
 
 rule analysis_case:

@@ -34,6 +34,9 @@ def main(argv=None):
     rg.add_argument("--resume-auto", action="store_true",
                     help="continue from a matching checkpoint, else discard it (warning) and "
                          "start from the beginning (the workflow's choice)")
+    r.add_argument("--extend-from", metavar="OLD.nc",
+                   help="continue this finished run (same configuration and inputs, shorter "
+                        "fluid.duration; its OLD.nc.restart.npz) to this config's duration")
     v = sub.add_parser("validate-bedload", help="bed load in a periodic channel vs MPM")
     v.add_argument("--out", default="results/validation/bedload.json")
     v.add_argument("--threads", type=int, default=1)
@@ -54,7 +57,7 @@ def main(argv=None):
         elif a.cmd == "run":
             from .run import run
             run(load(a.config), a.fluid, a.bed, a.out, a.threads,
-                "auto" if a.resume_auto else a.resume)
+                "auto" if a.resume_auto else a.resume, extend_from=a.extend_from)
         else:
             from .validation import main as vmain
             vmain(a.out, a.threads, a.quick, tuple(a.sample_height), a.solid_fraction_max)

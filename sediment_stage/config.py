@@ -117,6 +117,9 @@ SCHEMA = {
             "sections": {"type": "array", "items": {"type": "number"}, "default": []},
             "suspension_height": {**POS, "default": 3.0, "description": "[D] above the surface"},
             "checkpoint_interval": {**POS, "default": 60.0, "description": "wall seconds"},
+            "restart": {"type": "boolean", "default": True,
+                        "description": "keep the final state in <out>.restart.npz, so the run "
+                                       "can be extended to a longer duration (run --extend-from)"},
             "progress_interval": {**POS, "default": 5.0, "description": "wall seconds"},
         }},
     },

@@ -182,6 +182,9 @@ class SedimentWriter:
             ds["flux"][k] = np.sum(s.flux_acc, axis=0) / dur
         ds["transport_rate"][k] = np.sum(s.rate_acc, axis=0) / n / bed_length
 
+    def set_attrs(self, attrs):
+        _set_attrs(self.ds, attrs)
+
     def sync(self):
         self.ds.sync()
 

@@ -10,6 +10,14 @@ an uninterrupted run; a checkpoint whose hashes differ is refused. ``--resume-au
 workflow's sediment rule passes, so a killed 60 T job restarts from its last checkpoint) resumes
 from a matching checkpoint and otherwise discards the stale one with a warning saying why and
 starts from the beginning.
+
+A finished run keeps its final state in ``<out>.restart.npz`` (``output.restart``, on by default; the
+checkpoint format plus the configuration without ``fluid.duration``), so it can be **extended**:
+``run --extend-from old.nc`` with the same configuration but a longer ``fluid.duration`` copies
+``old.nc`` and continues it from its last step, like a LIGGGHTS ``read_restart`` or a DualSPHysics
+restart from the last part. The result equals an uninterrupted run of the longer duration (tested);
+anything that would break that (another configuration or input files, an end between snapshots,
+the freeze shortcut) is refused before any compute.
 """
 from __future__ import annotations
 
@@ -18,6 +26,7 @@ import json
 import logging
 import math
 import os
+import shutil
 import time
 from pathlib import Path
 
@@ -85,12 +94,15 @@ def build_run_system(cfg, bedd, threads=1):
     return s, eff
 
 
-def run(cfg, fluid_path, bed_path, out, threads=1, resume=False):
+def run(cfg, fluid_path, bed_path, out, threads=1, resume=False, extend_from=None):
     """Run the DEM forced by ``fluid_path`` from the bed ``bed_path``, writing ``out``.
 
     ``resume``: False (start from the beginning), True (continue from ``<out>.checkpoint.npz``;
     a checkpoint of another configuration or other inputs is an error) or ``"auto"`` (continue
     from a matching checkpoint, otherwise discard it with a warning and start over).
+    ``extend_from``: a finished run (with its ``.restart.npz``) of this configuration with a
+    shorter ``fluid.duration``, on the same fluid and bed files: ``out`` starts as a copy of it
+    and continues from its last step (a matching checkpoint of ``out`` is resumed first).
     """
     if resume not in (False, True, "auto"):
         raise ConfigError(f"resume = {resume!r}; allowed: False, True, 'auto'")
@@ -116,6 +128,9 @@ def run(cfg, fluid_path, bed_path, out, threads=1, resume=False):
     ckpt = out.with_name(out.name + ".checkpoint.npz")
     chash = _config_hash(cfg)
     ihash = _inputs_hash(fluid_path, bed_path)
+    base = None
+    if extend_from is not None:
+        base = _extension_base(Path(extend_from), out, cfg, ihash, n_total, snap_every)
     sm = src.summary
     attrs = {k: sm[k] for k in ("wave_T", "wave_H", "wave_h", "wave_L", "wave_k")}
     attrs.update(case=str(sm["case"]), grain_diameter=g["diameter"], grain_density=g["density"],
@@ -146,15 +161,29 @@ def run(cfg, fluid_path, bed_path, out, threads=1, resume=False):
         elif stale:
             raise ConfigError(f"--resume: checkpoint {ckpt} was made with {stale}; remove it "
                               f"and {part.name} to start over, or rerun with --resume-auto")
+    extended = False
     if st is not None:
         s.load_state(st)
         k_snap, k_diag = int(st["k_snap"]), int(st["k_diag"])
         resumed = True
         log.info("resumed from %s at step %d (t = %.6g s)", ckpt, s.step, s.time)
+    elif base is not None:
+        old, st = base
+        shutil.copyfile(old, part)
+        s.load_state(st)
+        k_snap, k_diag = int(st["k_snap"]), int(st["k_diag"])
+        resumed = extended = True
+        t_extended = float(s.time)
+        log.info("extending %s from step %d (t = %.6g s) to step %d", old, s.step, s.time, n_total)
     elif resume is True:
         log.warning("--resume: no checkpoint %s; starting from the beginning", ckpt)
     writer = SedimentWriter(out, s.n, s.diameter, 1 - s.free, o["sections"], attrs,
                             resume=resumed)
+    if extended:
+        # the copy carries the old run's provenance: record this run's, and what it extends
+        writer.set_attrs(dict(attrs, extended_from=json.dumps(
+            {"path": str(base[0]), "created": str(base[1]["created"]),
+             "step": int(base[1]["step"]), "time": t_extended})))
     bed_length = float(a["bed_x1"]) - float(a["bed_x0"])
     ok = False
     try:
@@ -202,6 +231,15 @@ def run(cfg, fluid_path, bed_path, out, threads=1, resume=False):
     finally:
         src.close()
         if ok:
+            restart = out.with_name(out.name + ".restart.npz")
+            if o["restart"]:
+                # the final state, for --extend-from; tied to this output by its creation stamp
+                created = str(writer.ds.getncattr("created"))
+                _write_checkpoint(restart, s, k_snap, k_diag, chash, ihash,
+                                  sans_duration=config_sans_duration(cfg), created=created,
+                                  snap_every=snap_every, freeze=int(fz["enabled"]))
+            elif restart.exists():
+                restart.unlink()                 # a previous run's: it would not match this one
             writer.close()
             if ckpt.exists():
                 ckpt.unlink()
@@ -239,8 +277,75 @@ def _checkpoint_mismatch(st, chash, ihash):
     return ""
 
 
-def _write_checkpoint(path, s, k_snap, k_diag, chash, ihash):
+def _write_checkpoint(path, s, k_snap, k_diag, chash, ihash, **extra):
     st = s.state_dict()
     tmp = path.with_name(path.name + ".tmp.npz")
-    np.savez(tmp, k_snap=k_snap, k_diag=k_diag, config_hash=chash, inputs_hash=ihash, **st)
+    np.savez(tmp, k_snap=k_snap, k_diag=k_diag, config_hash=chash, inputs_hash=ihash, **extra,
+             **st)
     os.replace(tmp, path)
+
+
+def config_sans_duration(cfg):
+    """The configuration an extension must share with the run it extends (canonical JSON): all
+    but fluid.duration and the output keys that do not change results (wall-clock intervals of
+    checkpoints and progress lines, whether a restart is kept)."""
+    c = json.loads(json.dumps(cfg))
+    c["fluid"].pop("duration", None)
+    for k in ("checkpoint_interval", "progress_interval", "restart"):
+        c.get("output", {}).pop(k, None)
+    return json.dumps(c, sort_keys=True)
+
+
+def changed_keys(a, b, prefix=""):
+    """Dotted keys whose values differ between two nested dicts (for the refusal message)."""
+    out = []
+    for k in sorted(set(a) | set(b)):
+        va, vb = a.get(k), b.get(k)
+        if isinstance(va, dict) and isinstance(vb, dict):
+            out += changed_keys(va, vb, f"{prefix}{k}.")
+        elif va != vb:
+            out.append(f"{prefix}{k} ({va!r} -> {vb!r})")
+    return out
+
+
+def _extension_base(old, out, cfg, ihash, n_total, snap_every):
+    """Check that ``old`` can be extended to ``n_total`` steps by this run; return (old, state).
+
+    Every refusal is a ConfigError naming what differs, raised before any compute or write."""
+    import netCDF4
+    if old.resolve() == out.resolve():
+        raise ConfigError(f"--extend-from {old}: must be another file than --out")
+    restart = old.with_name(old.name + ".restart.npz")
+    if not old.exists():
+        raise ConfigError(f"--extend-from {old}: no such file")
+    if not restart.exists():
+        raise ConfigError(f"--extend-from {old}: no {restart.name} next to it (a run keeps its "
+                          f"final state there when output.restart is true, the default)")
+    st = dict(np.load(restart, allow_pickle=False))
+    with netCDF4.Dataset(old) as ds:
+        created = str(ds.getncattr("created")) if "created" in ds.ncattrs() else ""
+    if str(st.get("created", "")) != created:
+        raise ConfigError(f"--extend-from {old}: {restart.name} belongs to another run of that "
+                          f"name (made {st.get('created')}, file made {created})")
+    mine = config_sans_duration(cfg)
+    if str(st["sans_duration"]) != mine:
+        diff = changed_keys(json.loads(str(st["sans_duration"])), json.loads(mine))
+        raise ConfigError(f"--extend-from {old}: the configuration differs in "
+                          f"{', '.join(diff)}; an extension may change fluid.duration only")
+    if str(st["inputs_hash"]) != ihash:
+        raise ConfigError(f"--extend-from {old}: it was made with other fluid or bed files")
+    step = int(st["step"])
+    if step >= n_total:
+        raise ConfigError(f"--extend-from {old}: it already ran {step} steps; fluid.duration "
+                          f"= {cfg['fluid']['duration']!r} gives {n_total}: allowed is a longer "
+                          f"duration")
+    if step % snap_every or int(st["snap_every"]) != snap_every:
+        raise ConfigError(f"--extend-from {old}: it ends at step {step}, between snapshots "
+                          f"(every {snap_every} steps), so the extension would not equal one "
+                          f"uninterrupted run; allowed: runs whose duration is a whole number "
+                          f"of snapshot intervals")
+    if int(st["freeze"]):
+        raise ConfigError(f"--extend-from {old}: runs with the freeze shortcut cannot be extended "
+                          f"exactly (its update at the last step is skipped); allowed: "
+                          f"freeze.enabled false")
+    return old, st

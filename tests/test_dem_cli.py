@@ -1,4 +1,5 @@
 """CLI, file layouts, resume, bad input (issue 3 items 3, 5, 6 and "Bad input")."""
+import json
 import subprocess
 import sys
 
@@ -146,6 +147,96 @@ def test_resume_auto_continues_a_matching_checkpoint(files, tmp_path, monkeypatc
         for v in ("time", "x", "u", "flux"):
             assert a[v].shape == b[v].shape, v
             assert np.allclose(a[v][:], b[v][:], rtol=1e-6, atol=1e-12), v
+
+
+def _with_duration(duration, **over):
+    c = json.loads(json.dumps(RUN))
+    c["fluid"]["duration"] = duration
+    for k, v in over.items():
+        sec, key = k.split(".")
+        c.setdefault(sec, {})[key] = v
+    return config.validate(c)
+
+
+def test_extension_equals_one_uninterrupted_longer_run(files, tmp_path):
+    """--extend-from: a finished 0.02 s run continued to 0.04 s gives exactly the 0.04 s run
+    (every snapshot and diagnostic), like a resume; its provenance records the new duration and
+    what it extends, and it keeps its own restart so it can be extended again."""
+    f, b = files / "fluid.nc", files / "bed.nc"
+    ref = tmp_path / "ref.nc"
+    runmod.run(_with_duration(0.04), f, b, ref)
+    short = tmp_path / "short.nc"
+    runmod.run(_with_duration(0.02), f, b, short)
+    assert (tmp_path / "short.nc.restart.npz").exists()
+    long_ = tmp_path / "long.nc"
+    runmod.run(_with_duration(0.04, **{"output.checkpoint_interval": 5.0}), f, b, long_,
+               extend_from=short)
+    with netCDF4.Dataset(ref) as a, netCDF4.Dataset(long_) as c, netCDF4.Dataset(short) as s0:
+        assert s0["time"].shape[0] < c["time"].shape[0]
+        for v in ("time", "x", "z", "u", "w", "omega", "diag_time", "kinetic_energy",
+                  "max_overlap", "flux", "transport_rate"):
+            assert a[v].shape == c[v].shape, v
+            assert np.array_equal(a[v][:], c[v][:]), v
+        assert json.loads(c.config_json)["fluid"]["duration"] == 0.04
+        assert json.loads(c.extended_from)["path"] == str(short)
+        assert json.loads(c.extended_from)["time"] == pytest.approx(float(s0["time"][-1]))
+    assert (tmp_path / "long.nc.restart.npz").exists()
+    assert not (tmp_path / "long.nc.part").exists()
+    with netCDF4.Dataset(short) as s0:              # the run it extends is left as it was
+        assert s0["time"].shape[0] == 6
+
+
+def test_extension_refusals_name_what_differs(files, tmp_path):
+    f, b = files / "fluid.nc", files / "bed.nc"
+    short = tmp_path / "short.nc"
+    runmod.run(_with_duration(0.02), f, b, short)
+    out = tmp_path / "out.nc"
+    cases = [
+        (_with_duration(0.04, **{"contact.friction": 0.3}), f,
+         r"differs in contact.friction \(0.55 -> 0.3\); an extension may change fluid.duration"),
+        (_with_duration(0.02), f, r"already ran \d+ steps.*allowed is a longer duration"),
+        (_with_duration(0.014), f, r"already ran"),
+    ]
+    fluid2 = tmp_path / "fluid2.nc"
+    uniform_field(fluid2, U=0.25, x=(-0.01, 0.1), z=(-0.02, 0.05), t1=1.0)
+    with netCDF4.Dataset(fluid2, "a") as ds:
+        ds.created = "2000-01-01T00:00:00+00:00"
+    cases.append((_with_duration(0.04), fluid2, r"other fluid or bed files"))
+    for cfg, fl, match in cases:
+        with pytest.raises(ConfigError, match=match):
+            runmod.run(cfg, fl, b, out, extend_from=short)
+        assert not out.exists() and not (tmp_path / "out.nc.part").exists()
+    with pytest.raises(ConfigError, match="must be another file"):
+        runmod.run(_with_duration(0.04), f, b, short, extend_from=short)
+    odd = tmp_path / "odd.nc"                        # ends between snapshots (every 0.004 s)
+    runmod.run(_with_duration(0.018), f, b, odd)
+    with pytest.raises(ConfigError, match="between snapshots"):
+        runmod.run(_with_duration(0.04), f, b, out, extend_from=odd)
+    nore = tmp_path / "nore.nc"
+    runmod.run(_with_duration(0.02, **{"output.restart": False}), f, b, nore)
+    assert not (tmp_path / "nore.nc.restart.npz").exists()
+    with pytest.raises(ConfigError, match="no nore.nc.restart.npz"):
+        runmod.run(_with_duration(0.04), f, b, out, extend_from=nore)
+    frz = tmp_path / "frz.nc"
+    runmod.run(_with_duration(0.02, **{"freeze.enabled": True}), f, b, frz)
+    with pytest.raises(ConfigError, match="freeze shortcut"):
+        runmod.run(_with_duration(0.04, **{"freeze.enabled": True}), f, b, out, extend_from=frz)
+
+
+def test_cli_extend_from(files, tmp_path):
+    short = tmp_path / "short.nc"
+    runmod.run(_with_duration(0.02), files / "fluid.nc", files / "bed.nc", short)
+    (tmp_path / "long.yaml").write_text(yaml.safe_dump({**RUN, "fluid": {"source": "cycle",
+                                                                          "duration": 0.03}}))
+    r = subprocess.run([sys.executable, "-m", "sediment_stage", "run", "--config",
+                        str(tmp_path / "long.yaml"), "--fluid", str(files / "fluid.nc"), "--bed",
+                        str(files / "bed.nc"), "--out", str(tmp_path / "long.nc"),
+                        "--extend-from", str(short), "--resume-auto"],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert "extending" in r.stderr
+    with netCDF4.Dataset(tmp_path / "long.nc") as ds:
+        assert ds["time"][-1] == pytest.approx(0.03, abs=1e-4)      # whole diagnostic intervals
 
 
 def _expect_error(files, tmp_path, match, cfg_over=None, fluid=None, bed=None):

@@ -10,6 +10,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 
@@ -258,6 +259,39 @@ def test_per_set_duration_puts_a_long_record_beside_the_short_one_on_one_fluid(w
     r = _snakemake(workdir, "-n", "--configfile", _write_cfg(workdir, cfg, "same.yaml"))
     assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
     assert json.loads((res / "case/xie1.json").read_text())["simulation_periods"] == 1
+
+
+def test_a_set_that_extends_another_continues_its_finished_run(workdir):
+    """`extends: a` runs set b as sediment_stage run --extend-from a's file: one fluid, one bed,
+    two sediment jobs, and b's file continues a's (its provenance says so)."""
+    import netCDF4
+    cfg = json.loads(json.dumps(TINY))
+    cfg["sediment"]["sets"] = {"a": {}, "b": {"fluid.duration": 0.04, "extends": "a"}}
+    cfg["sediment"]["snapshots_per_period"] = 234     # T/234 = 0.005 s: a's 0.02 s end on one
+    name = _write_cfg(workdir, cfg, "ext.yaml")
+    r = _snakemake(workdir, "results/sediment/xie1/b.nc", "--configfile", name)
+    assert r.returncode == 0, r.stdout[-4000:] + r.stderr[-4000:]
+    done = _job_counts(r.stdout + r.stderr)
+    assert done.get("fluid") == 1 and done.get("bed") == 1 and done.get("sediment") == 2, done
+    assert "extending" in (workdir / "logs/sediment/xie1/b.log").read_text()
+    with netCDF4.Dataset(workdir / "results/sediment/xie1/a.nc") as a, \
+            netCDF4.Dataset(workdir / "results/sediment/xie1/b.nc") as b:
+        n = a["time"].shape[0]
+        assert b["time"].shape[0] > n
+        assert np.array_equal(a["x"][:], b["x"][:n])
+        assert json.loads(b.extended_from)["path"] == "results/sediment/xie1/a.nc"
+
+
+def test_bad_extensions_are_refused(workdir):
+    _bad(workdir, {"sediment.sets": {"a": {}, "b": {"extends": "zz"}}},
+         r"sediment.sets.b.extends = 'zz' is not allowed: the name of another set")
+    _bad(workdir, {"sediment.sets": {"a": {}, "b": {"fluid.duration": 0.04,
+                                                    "contact.friction": 0.3, "extends": "a"}}},
+         r"set 'b' differs from 'a' in contact.friction \(0.55 -> 0.3\)")
+    _bad(workdir, {"sediment.sets": {"a": {}, "b": {"extends": "a"}}},
+         r"set 'b' runs 0.02 s, not longer than 'a'")
+    _bad(workdir, {"sediment.sets": {"a": {"extends": "b"}, "b": {"extends": "a"}}},
+         r"extend each other in a loop")
 
 
 def test_bad_scour_study_and_set_extent_are_refused(workdir):
