@@ -186,6 +186,38 @@ def test_extension_equals_one_uninterrupted_longer_run(files, tmp_path):
         assert s0["time"].shape[0] == 6
 
 
+def test_killed_extension_resumes_to_the_same_result(files, tmp_path, monkeypatch, caplog):
+    """An extension killed after a checkpoint restarts from that checkpoint (--resume-auto, as
+    the workflow rule passes) and still equals the uninterrupted longer run."""
+    f, b = files / "fluid.nc", files / "bed.nc"
+    ref = tmp_path / "ref.nc"
+    runmod.run(_with_duration(0.04), f, b, ref)
+    short = tmp_path / "short.nc"
+    runmod.run(_with_duration(0.02), f, b, short)
+    long_ = tmp_path / "long.nc"
+    calls = {"n": 0}
+    orig = io.SedimentWriter.snapshot
+
+    def dying(self, k, t, s):
+        calls["n"] += 1
+        if calls["n"] == 3:
+            raise KeyboardInterrupt("killed")
+        return orig(self, k, t, s)
+
+    monkeypatch.setattr(io.SedimentWriter, "snapshot", dying)
+    with pytest.raises(KeyboardInterrupt):
+        runmod.run(_with_duration(0.04), f, b, long_, resume="auto", extend_from=short)
+    monkeypatch.setattr(io.SedimentWriter, "snapshot", orig)
+    assert not long_.exists() and (tmp_path / "long.nc.checkpoint.npz").exists()
+    caplog.set_level("INFO", logger="sediment_stage")
+    runmod.run(_with_duration(0.04), f, b, long_, resume="auto", extend_from=short)
+    assert "resumed from" in caplog.text
+    with netCDF4.Dataset(ref) as a, netCDF4.Dataset(long_) as c:
+        for v in ("time", "x", "u", "omega", "flux", "kinetic_energy"):
+            assert a[v].shape == c[v].shape, v
+            assert np.array_equal(a[v][:], c[v][:]), v
+
+
 def test_extension_refusals_name_what_differs(files, tmp_path):
     f, b = files / "fluid.nc", files / "bed.nc"
     short = tmp_path / "short.nc"
