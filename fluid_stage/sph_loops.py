@@ -296,8 +296,16 @@ def evaluate_rates(x, z, u, w, rho, kind, tau_xx, tau_xz, tau_zz, cell_start, fp
         wa = w[a]
         rhoa = rho[a]
         ka = kind[a]
-        ix = int((xa - gx0) / cs)
-        iz = int((za - gz0) / cs)
+        fx = (xa - gx0) / cs
+        fz = (za - gz0) / cs
+        if not (abs(fx) < 1.0e9 and abs(fz) < 1.0e9):
+            # a non-finite (or absurd) position, e.g. a NaN velocity moved by the symplectic
+            # predictor: float -> int of it is undefined (it crashed a test run with a segfault),
+            # so give the particle no neighbours; the step's health check reports it
+            fx = -1.0e9
+            fz = -1.0e9
+        ix = int(fx)
+        iz = int(fz)
         ix0 = max(ix - reach, 0)
         ix1 = min(ix + reach, ncx - 1)
         iz0 = max(iz - reach, 0)
