@@ -70,20 +70,20 @@ def test_run_cli_writes_trajectory_file(files):
     assert not (files / "sed.nc.checkpoint.npz").exists()
 
 
-def _kill_after_checkpoint(files, cfg, out, monkeypatch):
-    """Run until the 4th snapshot and die there (a checkpoint exists: interval 1e-9 s)."""
+def _kill_after_checkpoint(files, cfg, out, monkeypatch, at=4, **run_kw):
+    """Run until snapshot number ``at`` and die there (a checkpoint exists: interval 1e-9 s)."""
     calls = {"n": 0}
     orig = io.SedimentWriter.snapshot
 
     def dying(self, k, t, s):
         calls["n"] += 1
-        if calls["n"] == 4:
+        if calls["n"] == at:
             raise KeyboardInterrupt("killed")
         return orig(self, k, t, s)
 
     monkeypatch.setattr(io.SedimentWriter, "snapshot", dying)
     with pytest.raises(KeyboardInterrupt):
-        runmod.run(cfg, files / "fluid.nc", files / "bed.nc", out)
+        runmod.run(cfg, files / "fluid.nc", files / "bed.nc", out, **run_kw)
     monkeypatch.setattr(io.SedimentWriter, "snapshot", orig)
     assert not out.exists()
     assert out.with_name(out.name + ".checkpoint.npz").exists()
@@ -195,20 +195,8 @@ def test_killed_extension_resumes_to_the_same_result(files, tmp_path, monkeypatc
     short = tmp_path / "short.nc"
     runmod.run(_with_duration(0.02), f, b, short)
     long_ = tmp_path / "long.nc"
-    calls = {"n": 0}
-    orig = io.SedimentWriter.snapshot
-
-    def dying(self, k, t, s):
-        calls["n"] += 1
-        if calls["n"] == 3:
-            raise KeyboardInterrupt("killed")
-        return orig(self, k, t, s)
-
-    monkeypatch.setattr(io.SedimentWriter, "snapshot", dying)
-    with pytest.raises(KeyboardInterrupt):
-        runmod.run(_with_duration(0.04), f, b, long_, resume="auto", extend_from=short)
-    monkeypatch.setattr(io.SedimentWriter, "snapshot", orig)
-    assert not long_.exists() and (tmp_path / "long.nc.checkpoint.npz").exists()
+    _kill_after_checkpoint(files, _with_duration(0.04), long_, monkeypatch, at=3, resume="auto",
+                           extend_from=short)
     caplog.set_level("INFO", logger="sediment_stage")
     runmod.run(_with_duration(0.04), f, b, long_, resume="auto", extend_from=short)
     assert "resumed from" in caplog.text
