@@ -161,20 +161,16 @@ def run(cfg, fluid_path, bed_path, out, threads=1, resume=False, extend_from=Non
         elif stale:
             raise ConfigError(f"--resume: checkpoint {ckpt} was made with {stale}; remove it "
                               f"and {part.name} to start over, or rerun with --resume-auto")
-    extended = False
+    extended = st is None and base is not None      # a matching checkpoint of out goes first
+    if extended:
+        st = base[1]
+        shutil.copyfile(base[0], part)
     if st is not None:
         s.load_state(st)
         k_snap, k_diag = int(st["k_snap"]), int(st["k_diag"])
         resumed = True
-        log.info("resumed from %s at step %d (t = %.6g s)", ckpt, s.step, s.time)
-    elif base is not None:
-        old, st = base
-        shutil.copyfile(old, part)
-        s.load_state(st)
-        k_snap, k_diag = int(st["k_snap"]), int(st["k_diag"])
-        resumed = extended = True
-        t_extended = float(s.time)
-        log.info("extending %s from step %d (t = %.6g s) to step %d", old, s.step, s.time, n_total)
+        log.info("%s at step %d (t = %.6g s)", f"extending {base[0]} to step {n_total} from"
+                 if extended else f"resumed from {ckpt}", s.step, s.time)
     elif resume is True:
         log.warning("--resume: no checkpoint %s; starting from the beginning", ckpt)
     writer = SedimentWriter(out, s.n, s.diameter, 1 - s.free, o["sections"], attrs,
@@ -182,8 +178,8 @@ def run(cfg, fluid_path, bed_path, out, threads=1, resume=False, extend_from=Non
     if extended:
         # the copy carries the old run's provenance: record this run's, and what it extends
         writer.set_attrs(dict(attrs, extended_from=json.dumps(
-            {"path": str(base[0]), "created": str(base[1]["created"]),
-             "step": int(base[1]["step"]), "time": t_extended})))
+            {"path": str(base[0]), "created": str(st["created"]), "step": int(s.step),
+             "time": float(s.time)})))
     bed_length = float(a["bed_x1"]) - float(a["bed_x0"])
     ok = False
     try:
