@@ -104,6 +104,10 @@ def analyze_sediment(sed, case, opts):
         s = an.analyze(i)
         zb_raw[i], zb[i] = s.zb_raw, s.zb
         free = sed.fixed == 0
+        if i == 0:
+            # top of the fixed rough bottom (bed.py: one row of fixed grains), the floor under the bed
+            floor_z = float(np.mean(s.z[~free]) + 0.5 * np.mean(sed.diameter[~free])) \
+                if (~free).any() else math.nan
         mode_counts[i] = np.bincount(s.mode[free], minlength=4)[:4]
         if in_cycle[i]:
             loads.append(transport.mode_loads(s.x, s.u, sed.diameter, s.mode, sed.fixed, x8, W))
@@ -167,6 +171,16 @@ def analyze_sediment(sed, case, opts):
         if at_bound:
             pattern["reason"] = (f"best-fitting wavelength {lam:.3g} m lies on the scan bound "
                                  f"[{lam_lo:.3g}, {lam_hi:.3g}] m: no dominant pattern period")
+    # how deep the bed is under the scour window: the free grains over the floor at t = 0, and what
+    # is left under the deepest point of the final profile (the floor stops a hole the
+    # mobile layer reaches: docs/results.md, bed thickness)
+    in_win = (x_bins >= x_lo) & (x_bins <= x_hi) & np.isfinite(zb[0])
+    free_thickness = float(np.min(zb[0][in_win]) - floor_z) if in_win.any() else math.nan
+    if math.isfinite(x_s_window):
+        k_s = int(np.argmin(np.abs(x_bins - x_s_window)))
+        floor_clearance = float(zb_final[k_s] - floor_z)
+    else:
+        floor_clearance = math.nan
     t_rel = (t - t_start) / T
     fit = bed.power_law_fit(t_rel, zs_pm / H, opts["fit_start_periods"])
     fit_inst = bed.power_law_fit(t_rel, zs / H, opts["fit_start_periods"])
@@ -208,6 +222,7 @@ def analyze_sediment(sed, case, opts):
         prof_edges=prof_edges, prof_u=prof_u, keep=keep, fig7_idx=fig7_idx, fig14_idx=fig14_idx,
         anim_idx=sorted(anim_idx), final_mode_fraction=(mode_counts[-1] / nf).tolist(),
         cycle_mode_fraction=(mode_counts[in_cycle].mean(0) / nf).tolist(), stage_ratio=stage,
+        floor_z=floor_z, free_thickness=free_thickness, floor_clearance=floor_clearance,
     )
 
 
@@ -400,6 +415,13 @@ def _analyze_and_write(tmp, out_dir, case, opts, fluid, sed, fluid_path, sedimen
                                    "s_eq H only when identified (tau <= half the fitted record)"),
             relative_error_vs_measured=_f(S["zs_m"] / meas - 1) if meas and math.isfinite(S["zs_m"]) else None,
             relative_error_vs_xie_formula=_f(S["zs_m"] / wave["xie_formula_Zs_m"] - 1),
+            floor_z=_f(S["floor_z"]), free_thickness_in_scour_window=_f(S["free_thickness"]),
+            floor_clearance_final=_f(S["floor_clearance"]),
+            floor_clearance_final_diameters=_f(S["floor_clearance"] / D),
+            floor_definition=("floor_z: top of the fixed bottom row; free_thickness: least initial z_b "
+                              "minus floor_z in the scour window; floor_clearance_final: final z_b minus "
+                              "floor_z at the Zs,m point"),
+            free_thickness_needed_for_measured=_f(meas + opts["floor_margin_diameters"] * D) if meas else None,
         )
         tr = dict(
             suspended_ratio_cycle_mean=_f(S["ratio_mean"]),
@@ -476,6 +498,10 @@ def _analyze_and_write(tmp, out_dir, case, opts, fluid, sed, fluid_path, sedimen
         if sr["relative_error_vs_measured"] is not None:
             ck["X2_Zs_m_within_30pct_of_measured"] = bool(abs(sr["relative_error_vs_measured"]) <= 0.30)
             ck["issue5_Zs_m_within_15pct_of_measured"] = bool(abs(sr["relative_error_vs_measured"]) <= 0.15)
+        if sr["free_thickness_needed_for_measured"] is not None and sr["free_thickness_in_scour_window"] is not None:
+            # not a REFERENCE target: whether the bed could reach the measured depth at all
+            ck["bed_deep_enough_for_measured_Zs_m"] = bool(
+                sr["free_thickness_in_scour_window"] >= sr["free_thickness_needed_for_measured"])
     if fr is not None and fr.get("streaming_ratio") is not None:
         ck["S1_streaming_toward_antinodes"] = bool(fr["streaming_ratio"] > 0)
         ck["S1_streaming_within_factor_2"] = bool(0.5 <= fr["streaming_ratio"] <= 2.0)

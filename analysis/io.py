@@ -99,6 +99,11 @@ OPTIONS_SCHEMA = {
         "sheet_solid_fraction": {"type": "number", "exclusiveMinimum": 0, "maximum": 1, "default": 0.25,
                                  "description": "a moving grain in a cell denser than this is sheet "
                                                 "flow whatever its height"},
+        "floor_margin_diameters": {"type": "number", "minimum": 0, "default": 5.0,
+                                   "description": "the bed is deep enough for a measured Zs,m when its "
+                                                  "free grains over the fixed bottom are at least Zs,m "
+                                                  "plus this-many D thick: the mobile layer under a "
+                                                  "scour hole (4.4-5.4 D in the 180 T test-4 run)"},
         "section_width_wavelengths": {"type": "number", "exclusiveMinimum": 0, "default": 0.05,
                                       "description": "width of the sampling window around L/8 (Fig. 16) "
                                                      "and L/4, in wavelengths"},

@@ -5,7 +5,8 @@ of one case gives one row per set. Columns (definitions in :mod:`analysis.bed`, 
 case, wave (T, H, h, L, kh, h/L), Zs,m and Zs,m/H, the measured Zs,m and the relative error, Xie's
 formula S and the relative error, x of the deepest scour / deposition over L, pattern period over
 L, the power law a, b of Fig. 10, streaming ratio to Longuet-Higgins and direction agreement, the
-suspended-load ratio at L/8, the duration in periods, and the REFERENCE checks.
+suspended-load ratio at L/8, the duration in periods, the bed's free thickness over the fixed bottom in
+the scour window and what is left of it under the hole at the end (in D), and the checks.
 
 Cross-case figures (``--fig-dir``): Fig. 8 (profiles), 9 (Zs,m/H vs h/L with Xie), 10 (Zs/H vs
 t/T), 15 (streaming and bed within L/2), 16 (orbital velocity and suspended ratio at L/8), read from
@@ -29,7 +30,8 @@ COLUMNS = ["run", "case", "T", "H", "h", "L", "kh", "h_over_L", "Zs_m", "Zs_m_ov
            "deposition_x_over_L", "pattern_period_over_L", "power_law_a", "power_law_b",
            "S_eq", "S_eq_over_H", "S_eq_T_s_periods", "S_eq_identified", "error_S_eq_vs_measured",
            "streaming_ratio", "streaming_direction_agreement", "suspended_ratio_L8",
-           "duration_periods", "checks_passed", "checks_failed"]
+           "duration_periods", "free_thickness", "floor_clearance_final_diameters",
+           "checks_passed", "checks_failed"]
 
 
 def load_metrics(paths):
@@ -77,6 +79,8 @@ def row_of(m):
         S_eq_T_s_periods=sat.get("tau"), S_eq_identified=sat.get("identified"),
         error_S_eq_vs_measured=(b["S_eq"] / w["measured_Zs_m"] - 1)
         if b.get("S_eq") and w.get("measured_Zs_m") else None,
+        free_thickness=b.get("free_thickness_in_scour_window"),
+        floor_clearance_final_diameters=b.get("floor_clearance_final_diameters"),
         streaming_ratio=f.get("streaming_ratio"),
         streaming_direction_agreement=f.get("direction_agreement"),
         suspended_ratio_L8=t.get("suspended_ratio_cycle_mean"), duration_periods=b.get("duration_periods"),

@@ -90,6 +90,17 @@ def test_case_metrics_match_the_prescribed_answers(case_run):
     np.testing.assert_allclose([float(r["Zs_period_mean"]) for r in st], pm, atol=0.15 * D)
     assert float(st[-1]["Zs_period_mean"]) == pytest.approx(b["Zs_m"], rel=1e-7)
     assert b["relative_error_vs_measured"] == pytest.approx(b["Zs_m"] / 0.013 - 1, rel=1e-9)
+    # the floor: the lattice's bottom grains are the fixed ones, 4 rows of sqrt(3) D and the mean
+    # column stagger sqrt(3) D / 4 under the flat initial surface (synthetic.lattice_bed), so the
+    # free thickness is sqrt(3) D (n_rows - 3/4) to z_b's 0.15 D; what is left under the hole at the end
+    # is that less Zs,m (the initial surface is flat)
+    free = math.sqrt(3) * D * (5 - 0.75)
+    assert b["free_thickness_in_scour_window"] == pytest.approx(free, abs=0.2 * D)
+    assert b["floor_clearance_final"] == pytest.approx(free - b["Zs_m"], abs=0.3 * D)
+    assert b["floor_clearance_final_diameters"] == pytest.approx(b["floor_clearance_final"] / D, rel=1e-9)
+    assert b["free_thickness_needed_for_measured"] == pytest.approx(0.013 + 5 * D, rel=1e-12)
+    # 0.0294 m of grains cannot show a 1.3 cm hole with a 5 D mobile layer under it
+    assert m["checks"]["bed_deep_enough_for_measured_Zs_m"] is False
     w = m["wave"]
     assert w["xie_formula_Zs_m"] == pytest.approx(0.01350, abs=1e-5)                  # REFERENCE X1
     assert w["L"] == pytest.approx(1.7118, rel=1e-4)

@@ -1,0 +1,12 @@
+# Bed-thickness check for the long records (issue 5): the paper.yaml bed is 4 cm of free grains over the
+# fixed rough row, as deep as Xie's test-4 hole (4.0 cm) and 1.4x tests 2-3's (2.8 cm). In the 180 T test-4
+# run (docs/results/xie4_180T_kn16_calibrated/) the grains in the hole move down to the row above the fixed
+# bottom, so the floor may be what stops the hole. The same k_n/16 sets on a 6 cm bed, 60 T and (by extension)
+# 120 T, compared with the 4 cm runs (docs/results.md). Layer it over config/paper.yaml, e.g. test 3 on the
+# calibrated flume (the cached fluid and closure of that run are reused; only the bed and the DEM run):
+#   snakemake --profile profiles/default --configfile config/paper.yaml config/height_calibration.yaml \
+#       config/bed_thickness.yaml --config 'cases=[xie3]'
+sediment:
+  sets:
+    kn16_bed6cm:      {contact.dt: 1.8e-5, bed.thickness: 0.06}
+    kn16_bed6cm_120T: {contact.dt: 1.8e-5, bed.thickness: 0.06, duration_periods: 120, extends: kn16_bed6cm}
