@@ -112,10 +112,28 @@ def set_duration_periods(sed):
     return SET_KEYS.get(sed, {}).get("duration_periods", SED["duration_periods"])
 
 
+def _set_gives(sed, key):
+    """Whether sediment set `sed` sets the dotted key itself (in sediment.sets, or as the sweep key)."""
+    given = SED.get("sets") or {}
+    sweep = config.get("sweep") or {}
+    return key in (given.get(sed) or {}) or (sed not in given and sweep.get("key") == key)
+
+
+def _check_bed_thickness():
+    unknown = sorted(set(SED.get("bed_thickness") or {}) - set(ALL_CASE_NAMES))
+    if unknown:
+        _fail(f"config key sediment.bed_thickness: unknown case(s) {unknown}; known cases: "
+              f"{', '.join(sorted(ALL_CASE_NAMES))}")
+
+
 def sediment_config(case, sed):
-    """Stage config of sediment set `sed` for `case`: case, bed extent and duration injected."""
+    """Stage config of sediment set `sed` for `case`: case, bed depth and extent, duration injected."""
     c = json.loads(json.dumps(SETS[sed]))
     cs = case_summary(case)
+    # a per-case bed depth (sediment.bed_thickness), unless the set gives bed.thickness itself
+    thick = SED.get("bed_thickness") or {}
+    if case in thick and not _set_gives(sed, "bed.thickness"):
+        c["bed"]["thickness"] = thick[case]
     c["fluid"]["case"] = {"T": cs["T"], "H": cs["H"], "h": cs["h"]}
     extent = SET_KEYS.get(sed, {}).get("bed_extent_wavelengths", SED["bed_extent_wavelengths"])
     if extent:
@@ -171,6 +189,7 @@ def bed_name(case, sed):
     return "bed-" + short_hash(bed_config(case, sed))
 
 
+_check_bed_thickness()
 BEDS = {}
 for _case in CASES:
     _check_fluid(_case)

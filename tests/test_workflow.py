@@ -294,6 +294,35 @@ def test_bad_extensions_are_refused(workdir):
          r"extend each other in a loop")
 
 
+def test_per_case_bed_thickness_gives_that_case_its_own_bed(workdir):
+    """sediment.bed_thickness {case: m} sets bed.thickness for the cases it names (their own bed
+    files), leaves the others' configs as they were, and yields to a set's own bed.thickness."""
+    res = workdir / "results" / "configs" / "sediment"
+    cfg = json.loads(json.dumps(TINY))
+    cfg["cases"] = ["xie1", "xie2"]
+    cfg["sediment"]["sets"] = {"base": {}, "own": {"bed.thickness": 0.012}}
+    r = _snakemake(workdir, "-n", "--configfile", _write_cfg(workdir, cfg, "plain.yaml"))
+    assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
+    before = {p.name: p.read_text() for p in res.glob("*.yaml")}
+    cfg["sediment"]["bed_thickness"] = {"xie2": 0.016}
+    r = _snakemake(workdir, "-n", "--configfile", _write_cfg(workdir, cfg, "deep.yaml"))
+    assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
+    after = {p.name: p.read_text() for p in res.glob("*.yaml")}
+    thick = {n: yaml.safe_load(t)["bed"]["thickness"] for n, t in after.items()}
+    assert thick == {"xie1-base.yaml": 0.008, "xie1-own.yaml": 0.012, "xie2-base.yaml": 0.016,
+                     "xie2-own.yaml": 0.012}
+    assert {n: after[n] == before[n] for n in after} == {"xie1-base.yaml": True, "xie1-own.yaml": True,
+                                                         "xie2-base.yaml": False, "xie2-own.yaml": True}
+    # one more bed: xie2's deeper one (the x-extent is the same for both cases here)
+    assert _job_counts(r.stdout + r.stderr).get("bed") == 3
+
+
+def test_bad_per_case_bed_thickness_is_refused(workdir):
+    _bad(workdir, {"sediment.bed_thickness": {"xie9": 0.05}},
+         r"sediment.bed_thickness: unknown case.*xie9")
+    _bad(workdir, {"sediment.bed_thickness": {"xie1": -0.05}}, r"bed_thickness")
+
+
 def test_bad_scour_study_and_set_extent_are_refused(workdir):
     _bad(workdir, {"sediment.sets": {"a": {"bed_extent_wavelengths": -1}}},
          r"sediment.sets.a.bed_extent_wavelengths = -1 is not allowed")

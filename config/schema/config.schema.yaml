@@ -75,6 +75,11 @@ properties:
         exclusiveMinimum: 0
         default: null
         description: if set, bed.x1 = this x L of the case (DEM only over the scouring region)
+      bed_thickness:
+        type: [object, "null"]
+        additionalProperties: {type: number, exclusiveMinimum: 0}
+        default: null
+        description: "per-case bed.thickness [m], e.g. {xie4: 0.07}: those cases' beds get this depth of free grains (a set that gives bed.thickness itself keeps its own); the other cases keep sediment.config's. The analysis checks that a bed is at least the measured Zs,m + 5 D deep (bed_deep_enough_for_measured_Zs_m)"
       duration_periods:
         type: [number, "null"]
         exclusiveMinimum: 0
