@@ -172,8 +172,8 @@ def analyze_sediment(sed, case, opts):
             pattern["reason"] = (f"best-fitting wavelength {lam:.3g} m lies on the scan bound "
                                  f"[{lam_lo:.3g}, {lam_hi:.3g}] m: no dominant pattern period")
     # how deep the bed is under the scour window: the free grains over the floor at t = 0, and what
-    # is left under the deepest point of the final profile (the floor stops a hole the
-    # mobile layer reaches: docs/results.md, bed thickness)
+    # is left under the deepest point of the final profile (a bed shallower than a hole plus its
+    # mobile layer cannot show that hole; docs/results.md § bed thickness)
     in_win = (x_bins >= x_lo) & (x_bins <= x_hi) & np.isfinite(zb[0])
     free_thickness = float(np.min(zb[0][in_win]) - floor_z) if in_win.any() else math.nan
     if math.isfinite(x_s_window):

@@ -81,7 +81,26 @@ def _parser():
     nb.add_argument("--x-over-L", nargs="+", type=float, default=None,
                     help="positions x/L (default: 0.05 .. 0.45, analysis/near_bed.py)")
     nb.add_argument("--out", required=True, help="CSV file")
+    ml = sub.add_parser("mobile-layer", help="depth of the mobile layer in an x-window of a sediment "
+                                             "file, and the bed left over its fixed bottom")
+    ml.add_argument("--sediment", required=True, help="sediment file")
+    ml.add_argument("--window", nargs=2, type=float, required=True, metavar=("LO", "HI"),
+                    help="x-window [LO, HI] in wavelengths, e.g. 0.22 0.29 around a hole at L/4")
+    ml.add_argument("--every-periods", type=float, default=10.0, help="periods between rows")
+    ml.add_argument("--min-displacement", type=float, default=0.5,
+                    help="a grain moving more than this many D over one period is mobile")
+    ml.add_argument("--out", required=True, help="CSV file")
     return p
+
+
+def cmd_mobile_layer(args):
+    from .mobile_layer import mobile_layer, write_rows
+    rows = mobile_layer(args.sediment, args.window, args.every_periods, args.min_displacement)
+    write_rows(rows, args.out)
+    for r in rows:
+        print(f"{r['t_over_T']:6.1f} T: top {r['top_over_floor_D']:5.1f} D over the floor, lowest moving "
+              f"grain {r['lowest_moving_over_floor_D']:5.1f} D, mobile layer {r['mobile_depth_D']:4.1f} D "
+              f"({r['n_moving']}/{r['n_grains']} grains)")
 
 
 def cmd_near_bed(args):
@@ -232,7 +251,7 @@ def cmd_synthetic(args):
 
 COMMANDS = {"case": cmd_case, "table": cmd_table, "export-paraview": cmd_export, "animate": cmd_animate,
             "bedflux": cmd_bedflux, "synthetic": cmd_synthetic, "scour-fit": cmd_scour_fit,
-            "near-bed": cmd_near_bed}
+            "near-bed": cmd_near_bed, "mobile-layer": cmd_mobile_layer}
 
 
 def main(argv=None):

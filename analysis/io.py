@@ -357,3 +357,18 @@ def provenance_of(path):
         return read_provenance(path)
     except Exception:  # provenance is a record, never a reason to fail
         return {"path": str(path)}
+
+
+def write_rows_csv(rows, out, columns):
+    """Rows (dicts) as a CSV with these columns, floats to 6 significant digits; written to
+    ``out.part`` and renamed, so the path never holds half a table."""
+    import csv
+    out = Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = out.with_name(out.name + ".part")
+    with tmp.open("w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=columns)
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in r.items()})
+    tmp.replace(out)

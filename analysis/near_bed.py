@@ -19,13 +19,10 @@ CLI: ``python -m analysis near-bed --fluid A.nc [B.nc ...] --heights 0.004 0.01 
 """
 from __future__ import annotations
 
-import csv
-from pathlib import Path
-
 import numpy as np
 
 from . import wave_theory as wt
-from .io import AnalysisInputError, open_fluid
+from .io import AnalysisInputError, open_fluid, write_rows_csv
 
 DEFAULT_X_OVER_L = (0.05, 0.1, 0.125, 0.15, 0.2, 0.25, 0.3, 0.35, 0.375, 0.4, 0.45)
 COLUMNS = ("file", "source", "z", "x", "x_over_L", "amp", "amp_theory", "amp_ratio", "mean",
@@ -76,12 +73,4 @@ def near_bed_forcing(path, heights, x_over_L=DEFAULT_X_OVER_L):
 
 
 def write_rows(rows, out):
-    out = Path(out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_suffix(out.suffix + ".part")
-    with tmp.open("w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=COLUMNS)
-        w.writeheader()
-        for r in rows:
-            w.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in r.items()})
-    tmp.replace(out)
+    write_rows_csv(rows, out, COLUMNS)
