@@ -16,8 +16,9 @@ checkpoint format plus the configuration without ``fluid.duration``), so it can 
 ``run --extend-from old.nc`` with the same configuration but a longer ``fluid.duration`` copies
 ``old.nc`` and continues it from its last step, like a LIGGGHTS ``read_restart`` or a DualSPHysics
 restart from the last part. The result equals an uninterrupted run of the longer duration (tested);
-anything that would break that (another configuration or input files, an end between snapshots,
-the freeze shortcut) is refused before any compute.
+anything that would break that (another configuration or input files, the freeze shortcut) is
+refused before any compute. A run whose duration ends between snapshots wrote its final state as an
+extra snapshot; the extension overwrites it with its next regular one.
 """
 from __future__ import annotations
 
@@ -168,6 +169,10 @@ def run(cfg, fluid_path, bed_path, out, threads=1, resume=False, extend_from=Non
     if st is not None:
         s.load_state(st)
         k_snap, k_diag = int(st["k_snap"]), int(st["k_diag"])
+        if extended and s.step % snap_every:
+            # the old run ended between snapshots and wrote its final state as an extra one,
+            # which a longer uninterrupted run has not: the next snapshot overwrites it
+            k_snap -= 1
         resumed = True
         log.info("%s at step %d (t = %.6g s)", f"extending {base[0]} to step {n_total} from"
                  if extended else f"resumed from {ckpt}", s.step, s.time)
@@ -335,11 +340,11 @@ def _extension_base(old, out, cfg, ihash, n_total, snap_every):
         raise ConfigError(f"--extend-from {old}: it already ran {step} steps; fluid.duration "
                           f"= {cfg['fluid']['duration']!r} gives {n_total}: allowed is a longer "
                           f"duration")
-    if step % snap_every or int(st["snap_every"]) != snap_every:
-        raise ConfigError(f"--extend-from {old}: it ends at step {step}, between snapshots "
-                          f"(every {snap_every} steps), so the extension would not equal one "
-                          f"uninterrupted run; allowed: runs whose duration is a whole number "
-                          f"of snapshot intervals")
+    if int(st["snap_every"]) != snap_every:
+        raise ConfigError(f"--extend-from {old}: it wrote a snapshot every {int(st['snap_every'])} "
+                          f"steps, this run every {snap_every}, so the extension would not equal "
+                          f"one uninterrupted run; allowed: the same output.snapshot_interval and "
+                          f"contact.dt")
     if int(st["freeze"]):
         raise ConfigError(f"--extend-from {old}: runs with the freeze shortcut cannot be extended "
                           f"exactly (its update at the last step is skipped); allowed: "

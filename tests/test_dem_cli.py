@@ -186,6 +186,29 @@ def test_extension_equals_one_uninterrupted_longer_run(files, tmp_path):
         assert s0["time"].shape[0] == 6
 
 
+def test_extension_of_a_run_that_ends_between_snapshots(files, tmp_path):
+    """A 0.018 s run (snapshots every 0.004 s) ends between snapshots and so carries its final
+    state as an extra snapshot; extended to 0.04 s it still equals the uninterrupted 0.04 s run:
+    the extension overwrites that extra snapshot with its next regular one (a workflow duration
+    of 60 T rounds to diagnostic intervals, not to snapshot intervals, e.g. Xie test 2)."""
+    f, b = files / "fluid.nc", files / "bed.nc"
+    ref = tmp_path / "ref.nc"
+    runmod.run(_with_duration(0.04), f, b, ref)
+    odd = tmp_path / "odd.nc"
+    runmod.run(_with_duration(0.018), f, b, odd)
+    with netCDF4.Dataset(odd) as o:
+        t_odd = np.asarray(o["time"][:])
+    with netCDF4.Dataset(ref) as a:
+        t_ref = np.asarray(a["time"][:])
+    assert t_odd.size == 6 and not np.isin(t_odd[-1], t_ref)    # 5 regular + the extra final one
+    long_ = tmp_path / "long.nc"
+    runmod.run(_with_duration(0.04), f, b, long_, extend_from=odd)
+    with netCDF4.Dataset(ref) as a, netCDF4.Dataset(long_) as c:
+        for v in ("time", "x", "z", "u", "w", "omega", "diag_time", "kinetic_energy", "flux"):
+            assert a[v].shape == c[v].shape, v
+            assert np.array_equal(a[v][:], c[v][:]), v
+
+
 def test_killed_extension_resumes_to_the_same_result(files, tmp_path, monkeypatch, caplog):
     """An extension killed after a checkpoint restarts from that checkpoint (--resume-auto, as
     the workflow rule passes) and still equals the uninterrupted longer run."""
@@ -228,10 +251,6 @@ def test_extension_refusals_name_what_differs(files, tmp_path):
         assert not out.exists() and not (tmp_path / "out.nc.part").exists()
     with pytest.raises(ConfigError, match="must be another file"):
         runmod.run(_with_duration(0.04), f, b, short, extend_from=short)
-    odd = tmp_path / "odd.nc"                        # ends between snapshots (every 0.004 s)
-    runmod.run(_with_duration(0.018), f, b, odd)
-    with pytest.raises(ConfigError, match="between snapshots"):
-        runmod.run(_with_duration(0.04), f, b, out, extend_from=odd)
     nore = tmp_path / "nore.nc"
     runmod.run(_with_duration(0.02, **{"output.restart": False}), f, b, nore)
     assert not (tmp_path / "nore.nc.restart.npz").exists()
