@@ -2,9 +2,10 @@
 # fixed rough row, as deep as Xie's test-4 hole (4.0 cm) and 1.4x tests 2-3's (2.8 cm), and in the long test-3
 # and test-4 runs the grains in the hole move down to the row above the fixed bottom. The same k_n/16 sets on
 # a 6 cm bed, 60 T and (by extension) 120 T, against the 4 cm runs. Result (docs/results.md § bed thickness):
-# test 3's hole is 4-12 % SHALLOWER on the 6 cm bed (2.09 against 2.31 cm at 120 T), so the 4 cm floor does
-# not stop it. Layer it over config/paper.yaml, e.g. test 3 on the calibrated flume (the cached fluid and
-# closure of that run are reused; only the bed and the DEM run):
+# the thin bed's holes run ahead once they near its floor: at 120 T test 3 is 2.31 cm on 4 cm and 2.09 on 6 cm,
+# test 2 3.75 cm (+34 %, its hole at the floor) and 2.83 cm (+1.2 % of Xie). Layer it over config/paper.yaml,
+# e.g. test 3 on the calibrated flume (the cached fluid and closure of that run are reused; only the bed and the
+# DEM run):
 #   snakemake --profile profiles/default --configfile config/paper.yaml config/height_calibration.yaml \
 #       config/bed_thickness.yaml --config 'cases=[xie3]'
 sediment:
