@@ -190,6 +190,15 @@ def smooth_profile(zb, window_bins):
 # --------------------------------------------------------------------------------------------
 # scour metrics
 # --------------------------------------------------------------------------------------------
+def floor_height(z_fixed, d_fixed):
+    """Top of the fixed rough bottom under a bed (sediment_stage/bed.py lays one row of fixed grains):
+    the mean centre of the fixed grains plus half their mean diameter; NaN when there are none."""
+    z_fixed = np.asarray(z_fixed, float)
+    if z_fixed.size == 0:
+        return math.nan
+    return float(np.mean(z_fixed) + 0.5 * np.mean(d_fixed))
+
+
 def scour_depth_in_window(x, erosion, x_lo, x_hi):
     """(Zs, x of the maximum) = largest erosion within x_lo ≤ x ≤ x_hi; NaN if no bin there."""
     x = np.asarray(x)

@@ -105,9 +105,7 @@ def analyze_sediment(sed, case, opts):
         zb_raw[i], zb[i] = s.zb_raw, s.zb
         free = sed.fixed == 0
         if i == 0:
-            # top of the fixed rough bottom (bed.py: one row of fixed grains), the floor under the bed
-            floor_z = float(np.mean(s.z[~free]) + 0.5 * np.mean(sed.diameter[~free])) \
-                if (~free).any() else math.nan
+            floor_z = bed.floor_height(s.z[~free], sed.diameter[~free])
         mode_counts[i] = np.bincount(s.mode[free], minlength=4)[:4]
         if in_cycle[i]:
             loads.append(transport.mode_loads(s.x, s.u, sed.diameter, s.mode, sed.fixed, x8, W))

@@ -24,6 +24,7 @@ import math
 
 import numpy as np
 
+from . import bed
 from .io import AnalysisInputError, open_sediment, write_rows_csv
 
 COLUMNS = ("t", "t_over_T", "n_grains", "n_moving", "top", "lowest_moving", "floor", "mobile_depth",
@@ -51,7 +52,7 @@ def mobile_layer(path, x_over_L, every_periods=10.0, min_displacement=0.5):
             raise AnalysisInputError(f"mobile-layer: {path}: no fixed grains (no floor to measure from)")
         D = sed.grain_diameter
         _, z0, *_ = sed.snapshot(0)
-        floor = float(np.mean(z0[fixed]) + 0.5 * np.mean(sed.diameter[fixed]))
+        floor = bed.floor_height(z0[fixed], sed.diameter[fixed])
         picks, nxt = [], t[0] + T
         for i, ti in enumerate(t):
             if ti >= nxt - 1e-9 * T or i == t.size - 1:
