@@ -5,6 +5,12 @@
 #   snakemake --profile profiles/default --configfile config/paper.yaml config/kn16.yaml \
 #       config/height_calibration.yaml config/bed_thickness_xie4.yaml --config 'cases=[xie4]'
 # (a separate file from config/bed_thickness.yaml so that tests 2-3 are not also run on 7 cm).
+# The _120T and _180T sets extend the 60 T run (sediment_stage run --extend-from). On the analytic field
+# (no SPH: the DEM alone, ~65 min per 60 T leg on 2 cores), target the sets one after another:
+#   snakemake results/analysis/xie4/kn16_bed7cm_120T/metrics.json --profile profiles/default \
+#       --configfile config/paper.yaml config/paper_xie1_analytic_60T.yaml config/bed_thickness_xie4.yaml --config 'cases=[xie4]'
 sediment:
   sets:
-    kn16_bed7cm: {contact.dt: 1.8e-5, bed.thickness: 0.07}
+    kn16_bed7cm:      {contact.dt: 1.8e-5, bed.thickness: 0.07}
+    kn16_bed7cm_120T: {contact.dt: 1.8e-5, bed.thickness: 0.07, duration_periods: 120, extends: kn16_bed7cm}
+    kn16_bed7cm_180T: {contact.dt: 1.8e-5, bed.thickness: 0.07, duration_periods: 180, extends: kn16_bed7cm_120T}
