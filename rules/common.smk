@@ -52,6 +52,82 @@ def source_hash(*packages):
     return h.hexdigest()[:16]
 
 
+def _package_root(top):
+    import importlib.util
+    spec = importlib.util.find_spec(top)        # a top-level name: found without importing it
+    if spec is None or spec.origin is None:
+        raise ConfigError(f"source hash: package {top!r} is not installed")
+    return Path(spec.origin).parent
+
+
+def _module_file(name, roots):
+    """The file of module `name` inside one of `roots` ({top-level package: its directory}), or None."""
+    top, _, rest = name.partition(".")
+    if top not in roots:
+        return None
+    base = roots[top].joinpath(*rest.split(".")) if rest else roots[top]
+    for cand in (base.with_suffix(".py"), base / "__init__.py"):
+        if cand.is_file():
+            return cand
+    return None
+
+
+def _imported_names(path, modname):
+    """Every module name a file imports, at module level or inside functions (lazy imports count:
+    they run when the command does). `from a import b` yields a and a.b (b may be a submodule)."""
+    import ast
+    is_pkg = path.name == "__init__.py"
+    pkg = modname if is_pkg else modname.rpartition(".")[0]
+    for node in ast.walk(ast.parse(path.read_text(), str(path))):
+        if isinstance(node, ast.Import):
+            for a in node.names:
+                yield a.name
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                parts = pkg.split(".")
+                base = ".".join(parts[:len(parts) - (node.level - 1)])
+                mod = f"{base}.{node.module}" if node.module else base
+            else:
+                mod = node.module
+            yield mod
+            for a in node.names:
+                yield f"{mod}.{a.name}"
+
+
+def module_closure(roots, packages):
+    """{module name: file} of the modules `roots` run: their imports, followed inside `packages`,
+    with each module's parent packages (importing a.b runs a/__init__.py)."""
+    dirs = {top: _package_root(top) for top in packages}
+    todo, seen = list(roots), {}
+    while todo:
+        name = todo.pop()
+        parts = name.split(".")
+        for i in range(1, len(parts) + 1):
+            sub = ".".join(parts[:i])
+            if sub in seen:
+                continue
+            f = _module_file(sub, dirs)
+            if f is None:
+                continue
+            seen[sub] = f
+            todo.extend(_imported_names(f, sub))
+    missing = [r for r in roots if r not in seen]
+    if missing:
+        raise ConfigError(f"source hash: module(s) {missing} not found in packages {list(packages)}")
+    return seen
+
+
+def module_source_hash(roots, packages):
+    """sha1 over the files `roots` import (module_closure): the solver a rule runs, and nothing else.
+    So adding a post-processing tool to fluid_stage/ does not invalidate cached flume files, while a
+    change to the SPH loops, the wavemaker or the field writer does."""
+    h = hashlib.sha1()
+    for name, f in sorted(module_closure(roots, packages).items()):
+        h.update(name.encode())
+        h.update(f.read_bytes())
+    return h.hexdigest()[:16]
+
+
 def _all_cases(cfg):
     """Every case the cases file defines, with case_overrides merged."""
     path = Path(cfg["cases_file"])

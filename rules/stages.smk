@@ -27,6 +27,14 @@ FLUID = config["fluid"]
 SED = config["sediment"]
 THREADS = config["threads"]
 FLUID_SRC = source_hash("fluid_stage", "field_contract")
+# The fluid and closure rules hash only the modules their command runs (module_closure): the
+# flume (or the analytic source) and what it imports, in fluid_stage/ and field_contract/. The CLI's
+# argument parser (fluid_stage/cli.py) is left out: it dispatches every subcommand, so hashing it
+# would make each new tool rerun every cached flume file; the arguments a rule passes are in its
+# shell command, which Snakemake tracks itself.
+_FLUID_PKGS = ("fluid_stage", "field_contract")
+FLUID_RUN_SRC = module_source_hash(("fluid_stage.flume", "fluid_stage.analytic"), _FLUID_PKGS)
+CLOSURE_SRC = module_source_hash(("fluid_stage.streaming_closure",), _FLUID_PKGS)
 SED_SRC = source_hash("sediment_stage", "field_contract")
 ANA_SRC = source_hash("analysis", "field_contract")
 
@@ -268,7 +276,7 @@ rule fluid:
         "results/fluid/{case}.nc",
     params:
         cfg=lambda w: fluid_stage_config(w.case),
-        src=FLUID_SRC,
+        src=FLUID_RUN_SRC,
         cmd="analytic" if FLUID["source"] == "analytic" else "run",
     log:
         "logs/fluid/{case}.log",
@@ -289,7 +297,7 @@ rule streaming_closure:
         "results/fluid_closed/{case}-lh{nbs}.nc",
     params:
         cfg=NBS_PARAMS,
-        src=FLUID_SRC,
+        src=CLOSURE_SRC,
         args=" ".join(f"--{k.replace('_', '-')} {v}" for k, v in sorted(NBS_PARAMS.items())),
     log:
         "logs/fluid_closed/{case}-lh{nbs}.log",

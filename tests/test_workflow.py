@@ -370,3 +370,50 @@ def test_bad_height_gain_is_refused(workdir):
     _bad(workdir, {"fluid.source": "wcsph",
                    "fluid.wcsph": {"wavemaker": {"height_gain": {"xie1": 5}}}},
          r"flume.wavemaker.height_gain = 5")
+
+
+def _common_helpers():
+    ns = {}
+    exec(compile((ROOT / "rules/common.smk").read_text(), "rules/common.smk", "exec"), ns)
+    return ns
+
+
+def test_fluid_rule_hash_covers_the_solver_it_runs_and_not_the_other_tools():
+    """The fluid rule's source hash is over the modules the flume (or analytic source) imports, lazy
+    imports included: the SPH loops, the wavemaker, the field writer; not the post-processing tools
+    beside them (field_swap) nor the CLI's dispatch table, so adding a tool keeps cached flume files."""
+    closure = _common_helpers()["module_closure"](("fluid_stage.flume", "fluid_stage.analytic"),
+                                                  ("fluid_stage", "field_contract"))
+    for needed in ("fluid_stage", "fluid_stage.sph_loops", "fluid_stage.wavemaker", "fluid_stage.kernels",
+                   "fluid_stage.field_output", "fluid_stage.simulation", "field_contract"):
+        assert needed in closure, (needed, sorted(closure))
+    for other in ("fluid_stage.field_swap", "fluid_stage.cli", "fluid_stage.streaming_closure"):
+        assert other not in closure, (other, sorted(closure))
+
+
+def test_module_source_hash_changes_with_an_imported_file_only(tmp_path, monkeypatch):
+    """On a package made here: a.py imports b lazily (inside a function) and c.py's helper through
+    `from . import`; d.py is imported by nothing. Editing b or the package __init__ changes a's hash,
+    editing d does not; a root that does not exist is refused by name."""
+    pkg = tmp_path / "hashpkg_t"
+    pkg.mkdir()
+    (pkg / "__init__.py").write_text("X = 1\n")
+    (pkg / "a.py").write_text("from . import c\n\ndef f():\n    from .b import g\n    return g()\n")
+    (pkg / "b.py").write_text("def g():\n    return 1\n")
+    (pkg / "c.py").write_text("Y = 2\n")
+    (pkg / "d.py").write_text("Z = 3\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    ns = _common_helpers()
+    roots, pkgs = ("hashpkg_t.a",), ("hashpkg_t",)
+    assert sorted(ns["module_closure"](roots, pkgs)) == ["hashpkg_t", "hashpkg_t.a", "hashpkg_t.b",
+                                                         "hashpkg_t.c"]
+    h0 = ns["module_source_hash"](roots, pkgs)
+    (pkg / "d.py").write_text("Z = 4\n")
+    assert ns["module_source_hash"](roots, pkgs) == h0
+    (pkg / "b.py").write_text("def g():\n    return 2\n")
+    h1 = ns["module_source_hash"](roots, pkgs)
+    assert h1 != h0
+    (pkg / "__init__.py").write_text("X = 2\n")
+    assert ns["module_source_hash"](roots, pkgs) != h1
+    with pytest.raises(ns["ConfigError"], match="hashpkg_t.nope"):
+        ns["module_closure"](("hashpkg_t.nope",), pkgs)
