@@ -241,6 +241,10 @@ def run(cfg, fluid_path, bed_path, out, threads=1, resume=False, extend_from=Non
                                   snap_every=snap_every, freeze=int(fz["enabled"]))
             elif restart.exists():
                 restart.unlink()                 # a previous run's: it would not match this one
+            # the run's cost in solver terms, from t = 0 (a resumed or extended run counts what it
+            # continues): a DEM user's first question about a slow run is how often the list rebuilt
+            writer.set_attrs({"n_steps": int(s.step), "n_verlet_rebuilds": int(s.n_rebuilds),
+                              "steps_per_verlet_rebuild": float(s.step / max(s.n_rebuilds, 1))})
             writer.close()
             if ckpt.exists():
                 ckpt.unlink()

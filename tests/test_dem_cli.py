@@ -1,5 +1,6 @@
 """CLI, file layouts, resume, bad input (issue 3 items 3, 5, 6 and "Bad input")."""
 import json
+import re
 import subprocess
 import sys
 
@@ -66,6 +67,11 @@ def test_run_cli_writes_trajectory_file(files):
         assert ds.shields_scaling == "gravity_viscosity" and ds.lab_grain_diameter == 1.2e-4
         assert "inputs_provenance" in ds.ncattrs()
         assert np.all(np.isfinite(ds["x"][:]))
+        # the solver's cost counters, the same numbers as the closing log line
+        m = re.search(r"run: (\d+) steps, (\d+) rebuilds", r.stderr)
+        assert m and int(ds.n_steps) == int(m.group(1)) and int(ds.n_verlet_rebuilds) == int(m.group(2))
+        assert 0 < int(ds.n_verlet_rebuilds) <= int(ds.n_steps)
+        assert float(ds.steps_per_verlet_rebuild) == pytest.approx(ds.n_steps / ds.n_verlet_rebuilds)
     assert not (files / "sed.nc.part").exists()
     assert not (files / "sed.nc.checkpoint.npz").exists()
 
@@ -178,6 +184,9 @@ def test_extension_equals_one_uninterrupted_longer_run(files, tmp_path):
             assert a[v].shape == c[v].shape, v
             assert np.array_equal(a[v][:], c[v][:]), v
         assert json.loads(c.config_json)["fluid"]["duration"] == 0.04
+        # the cost counters continue across the extension: those of one uninterrupted run
+        assert (int(c.n_steps), int(c.n_verlet_rebuilds)) == (int(a.n_steps), int(a.n_verlet_rebuilds))
+        assert int(s0.n_steps) < int(c.n_steps)
         assert json.loads(c.extended_from)["path"] == str(short)
         assert json.loads(c.extended_from)["time"] == pytest.approx(float(s0["time"][-1]))
     assert (tmp_path / "long.nc.restart.npz").exists()
