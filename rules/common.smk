@@ -42,10 +42,9 @@ def set_dotted(d, key, value):
 
 def source_hash(*packages):
     """sha1 over the sources of the given (installed) packages: a changed solver reruns what it made."""
-    import importlib.util
     h = hashlib.sha1()
     for pkg in packages:
-        root = Path(importlib.util.find_spec(pkg).origin).parent
+        root = _package_root(pkg)
         for p in sorted(root.rglob("*.py")):
             h.update(str(p.relative_to(root)).encode())
             h.update(p.read_bytes())
