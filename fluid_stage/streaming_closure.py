@@ -17,7 +17,18 @@ What, step by step (all from the field file itself; nothing from the wave case b
    ``smoothing_wavelengths`` L (odd about the wall: u = 0 there), differentiated on the grid.
 2. Edge streaming ``u_s(x) = -(3/(4w)) Re[(1 - i) conj(U_hat) U_hat']``
    (:func:`fluid_stage.wave_theory.streaming_velocity_edge_general`; standing and progressive
-   parts, so a partial standing wave is handled).
+   parts, so a partial standing wave is handled). The two parts are taken apart
+   (:func:`wave_theory.streaming_velocity_edge_parts`): the standing part ``-(3/(4w)) |U| |U|'``
+   as it is, the progressive part ``-(3/(4w)) |U|^2 dtheta/dx`` smoothed again with a Gaussian of
+   ``progressive_smoothing_wavelengths`` L (default 0.25 L; odd about the wall, where the energy
+   flux it measures is zero). Why: the progressive part is the wave's energy flux toward the wall,
+   uniform in a two-wave partial standing wave and slowly varying where the flume dissipates, so
+   it has no physical structure on the pattern's L/2 scale; but it is made from the phase
+   gradient of the SPH's first harmonic, which wanders by 0.05-0.1 rad over 0.06 L at dp = 10 mm,
+   and |U|^2 dtheta/dx turned that into +-3 mm/s swings next to the node (1.45 of the theory's
+   drift at 0.19 L on Xie test 1; docs/results.md, § The four tests with the fixed closure bed
+   row). Smoothing U itself more would also flatten the standing part's peaks (0.70 of theory at
+   0.08 L); smoothing only the progressive part keeps them. 0 is the closure before this key.
 3. Vertical shape inside the Stokes layer: ``s(z) = f(z/delta) / (-3/4)``
    (:func:`wave_theory.streaming_inner_profile`: 0 at the bed, 1 above a few delta), the same
    profile the analytic source uses with ``stokes_layer``. With ``inner_profile = auto`` (the
@@ -64,7 +75,8 @@ log = logging.getLogger("fluid_stage.streaming_closure")
 
 MODEL = "longuet_higgins_edge"
 DEFAULTS = {"band_dp": 2.0, "taper_dp": 1.0, "reference_height": 0.1,
-            "smoothing_wavelengths": 0.02, "inner_profile": "auto"}
+            "smoothing_wavelengths": 0.02, "progressive_smoothing_wavelengths": 0.25,
+            "inner_profile": "auto"}
 INNER_PROFILES = ("auto", "always")
 # key: (check, what is allowed)
 _ALLOWED = {
@@ -72,6 +84,8 @@ _ALLOWED = {
     "taper_dp": (lambda v: v >= 0, "a number >= 0 [particle spacings]"),
     "reference_height": (lambda v: 0 < v < 1, "a number in (0, 1) [fraction of the depth h]"),
     "smoothing_wavelengths": (lambda v: 0 <= v <= 0.25, "a number in [0, 0.25] [wavelengths]"),
+    "progressive_smoothing_wavelengths": (lambda v: 0 <= v <= 0.5,
+                                          "a number in [0, 0.5] [wavelengths]"),
     "inner_profile": (lambda v: v in INNER_PROFILES,
                       "one of 'auto' (the Stokes-layer shape only where the grid resolves it) "
                       "or 'always'"),
@@ -149,8 +163,13 @@ def compute_increment(x, z, phase, u_cycle, ff_cycle, T, h, dp, params, nu=wt.KI
     sig = p["smoothing_wavelengths"] * L / dx
     U_s = _smooth_odd(U_bed.real, sig) + 1j * _smooth_odd(U_bed.imag, sig)
     dU = np.gradient(U_s, dx)
-    # 2. edge streaming
-    u_edge = wt.streaming_velocity_edge_general(U_s, dU, omega)              # (x,)
+    # 2. edge streaming, -(3/(4w)) [Re q + Im q] with q = conj(U) U': Re q = |U| |U|' is the
+    # standing part, Im q = |U|^2 dtheta/dx the progressive part (the energy flux toward the
+    # wall; uniform in a two-wave partial standing wave, odd about the wall, where u = 0)
+    u_stand, u_prog = wt.streaming_velocity_edge_parts(U_s, dU, omega)
+    sig_p = p["progressive_smoothing_wavelengths"] * L / dx
+    u_prog = _smooth_odd(u_prog, sig_p)
+    u_edge = u_stand + u_prog                                                 # (x,)
     # 3. inner shape, 4. replacement weight
     dz_bed = float(z[1] - z[0])
     resolved = dz_bed <= delta
@@ -184,6 +203,7 @@ def compute_increment(x, z, phase, u_cycle, ff_cycle, T, h, dp, params, nu=wt.KI
                 band_height=z_band, taper_height=z_taper, n_band_rows=int(np.count_nonzero(i_band)),
                 U_bed_max=float(np.max(np.abs(U_s))),
                 u_edge_max=float(np.max(np.abs(u_edge))),
+                u_progressive_max=float(np.max(np.abs(u_prog[x <= 0.5 * L]))),
                 sph_mean_band_rms=float(np.sqrt(np.mean(u_mean[i_band][:, x <= 0.5 * L] ** 2)))
                 if np.any(i_band) else float("nan"))
     return du, dw, u_edge, info

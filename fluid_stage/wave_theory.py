@@ -387,8 +387,20 @@ def streaming_velocity_edge_general(U_hat, dU_hat_dx, omega):
     5/4 U0^2/c mass transport, the Stokes drift being the other 1/2). A partial standing wave
     (reflection K_r < 1) carries both. tests/test_streaming_closure.py checks both limits.
     """
+    u_stand, u_prog = streaming_velocity_edge_parts(U_hat, dU_hat_dx, omega)
+    return u_stand + u_prog
+
+
+def streaming_velocity_edge_parts(U_hat, dU_hat_dx, omega):
+    """The two parts of :func:`streaming_velocity_edge_general`, ``(standing, progressive)``
+    [m s-1]: with ``q = conj(U_hat) U_hat'`` and ``U_hat = |U| e^{i theta}``, the standing part
+    ``-(3/(4w)) Re q = -(3/(4w)) |U| d|U|/dx`` (the amplitude gradient, zero in a progressive
+    wave) and the progressive part ``-(3/(4w)) Im q = -(3/(4w)) |U|^2 dtheta/dx`` (the phase
+    gradient: proportional to the wave's energy flux, zero in a pure standing wave and uniform
+    in any two-wave partial standing wave ``a e^{-ikx} + b e^{ikx}``, where it is
+    ``(3/4) k (|a|^2 - |b|^2) / w``)."""
     q = np.conj(np.asarray(U_hat)) * np.asarray(dU_hat_dx)
-    return -0.75 / omega * (q.real + q.imag)
+    return -0.75 / omega * q.real, -0.75 / omega * q.imag
 
 
 def streaming_inner_profile(zeta):

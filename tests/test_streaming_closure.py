@@ -146,10 +146,74 @@ def test_sub_grid_stokes_layer_leaves_the_edge_streaming_on_the_bed_row():
         SC.validate_params({"inner_profile": "never"})
 
 
+def _dissipating_standing_wave(x, k, alpha, U0=0.08):
+    """U_hat(x) = U0 sinh((alpha + ik) x): a wave coming in from +x, reflected perfectly at the wall
+    (u = 0 at x = 0), both decaying along their path at the spatial rate alpha. Its edge streaming
+    is exact: with q = conj(U) U' = (U0^2/2) [alpha sinh 2ax + k sin 2kx + i (k sinh 2ax - alpha
+    sin 2kx)], the progressive part -(3/(4w)) Im q is the energy flux toward the wall, 0 at the
+    wall and growing seaward (the dissipation on the way), with no structure on the L/2 scale but
+    a 2kx ripple of relative size alpha/k."""
+    s = (alpha + 1j * k) * x
+    return U0 * np.sinh(s), U0 * (alpha + 1j * k) * np.cosh(s)
+
+
+def test_progressive_part_is_taken_on_the_flux_scale_not_from_a_noisy_phase():
+    # Known answer: the exact edge streaming of _dissipating_standing_wave (boundary-layer theory,
+    # wave_theory.streaming_velocity_edge_general). The "SPH" first harmonic carries a phase error
+    # eta(x) of 0.04 rad rms correlated over ~0.03 L, as the flume's does at dp = 10 mm (it wanders
+    # 0.05-0.1 rad over 0.06 L; docs/results.md, § The four tests with the fixed closure bed row).
+    # A phase error enters only Im q (conj(U e^{i eta}) (U e^{i eta})' = q + i eta' |U|^2), so it
+    # is the progressive part that must be taken on a longer scale than the amplitude.
+    k = wt.wavenumber(T, h)
+    L = 2 * math.pi / k
+    om = 2 * math.pi / T
+    dx = 0.01
+    x = np.arange(0, 2.0 * L, dx)
+    z = np.arange(0, 0.10, 0.005)
+    alpha = 0.01 * k
+    Uh, dUh = _dissipating_standing_wave(x, k, alpha)
+    exact = wt.streaming_velocity_edge_general(Uh, dUh, om)
+    _, exact_prog = wt.streaming_velocity_edge_parts(Uh, dUh, om)
+    rng = np.random.default_rng(7)
+    ncorr = max(1, int(round(0.03 * L / dx)))
+    eta = np.convolve(rng.standard_normal(x.size + 6 * ncorr),
+                      np.exp(-0.5 * (np.arange(-3 * ncorr, 3 * ncorr + 1) / ncorr) ** 2), "valid")
+    eta *= 0.04 / eta.std()
+    phase = np.arange(40) / 40
+    zr = 0.1 * h
+    # u = Re[U_hat e^{i eta} e^{i w t}] cosh(kz): the closure carries z_ref down with 1/cosh(k z_ref)
+    u_cycle = np.real((Uh * np.exp(1j * eta))[None, None, :]
+                      * np.exp(2j * np.pi * phase)[:, None, None]) * np.cosh(k * z)[None, :, None]
+    bed = x <= 0.75 * L                              # the paper.yaml bed, 0.75 L from the wall
+    peak = np.abs(exact[bed]).max()
+    assert np.abs(exact_prog[bed]).max() > 0.05 * peak     # the flux part is there to be kept
+    err = {}
+    for sp in (0.0, 0.25):
+        _, _, u_edge, info = SC.compute_increment(
+            x, z, phase, u_cycle, None, T, h, 0.01,
+            {"progressive_smoothing_wavelengths": sp, "reference_height": zr / h})
+        err[sp] = np.abs(u_edge[bed] - exact[bed]).max() / peak
+    # the local phase gradient turns 0.04 rad of noise into swings of > 15 % of the peak drift
+    # (0.17-0.77 over 12 seeds); taken on the 0.25 L scale the drift is within 5 % of the exact
+    # one everywhere on the bed (0.012-0.037 over the same seeds)
+    # (what is left: the 0.02 L smoothing of U at the peaks, (2 pi 0.02)^2 / 2 = 0.8 %, the lost
+    # 2kx ripple of the flux, alpha/k = 1 %, and the noise's residue)
+    assert err[0.0] > 0.15, err
+    assert err[0.25] < 0.05, err
+    # an undisturbed pure standing wave keeps its exact drift with the default
+    Us = 0.08 * np.sin(k * x)
+    u_cycle = np.sin(2 * np.pi * phase)[:, None, None] * np.cosh(k * z)[None, :, None] * Us
+    _, _, u_edge, _ = SC.compute_increment(x, z, phase, u_cycle, None, T, h, 0.01,
+                                           {"smoothing_wavelengths": 0.0})
+    ex = wt.streaming_velocity_edge_general(Us.astype(complex), 0.08 * k * np.cos(k * x), om)
+    assert np.abs(u_edge[bed] - ex[bed]).max() < 1e-3 * np.abs(ex).max()
+
+
 @pytest.mark.parametrize("key,val,word", [
     ("band_dp", 0.0, "band_dp = 0.0"), ("taper_dp", -1, "taper_dp = -1"),
     ("reference_height", 1.5, "reference_height = 1.5"), ("smoothing_wavelengths", "a", "= 'a'"),
     ("bandwidth", 1.0, "'bandwidth' is not allowed"),
+    ("progressive_smoothing_wavelengths", 0.6, "progressive_smoothing_wavelengths = 0.6"),
 ])
 def test_bad_parameters_name_key_value_and_allowed(key, val, word):
     with pytest.raises(SC.ClosureError) as e:

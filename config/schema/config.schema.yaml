@@ -61,6 +61,7 @@ properties:
           taper_dp: {type: number, minimum: 0, default: 1.0, description: "cos^2 taper [dp] above the band"}
           reference_height: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.1, description: "height [fraction of h] of the oscillatory velocity that drives the closure"}
           smoothing_wavelengths: {type: number, minimum: 0, maximum: 0.25, default: 0.02, description: "Gaussian width [L] of the along-flume smoothing of that amplitude"}
+          progressive_smoothing_wavelengths: {type: number, minimum: 0, maximum: 0.5, default: 0.25, description: "Gaussian width [L] of the further smoothing of the drift's progressive part, -(3/(4w)) |U|^2 dtheta/dx (the energy flux: no structure on the pattern's scale, but made from the SPH's noisy first-harmonic phase); 0: the closure before this key"}
           inner_profile: {enum: [auto, always], default: auto, description: "auto: the Stokes-layer shape of the drift only where the grid resolves the layer (else the bed row carries the edge streaming, as the field's oscillation there is not slowed); always: point-sampled on any grid (the closure before this key)"}
   sediment:
     type: object
