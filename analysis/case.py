@@ -462,7 +462,10 @@ def _analyze_and_write(tmp, out_dir, case, opts, fluid, sed, fluid_path, sedimen
                   # a near-bed closure (fluid_stage/streaming_closure.py) puts the streaming
                   # into the file: S1 then checks the closure, not the fluid solver
                   streaming_closure=(fluid.ds.getncattr("streaming_closure")
-                                     if "streaming_closure" in fluid.ds.ncattrs() else "none"))
+                                     if "streaming_closure" in fluid.ds.ncattrs() else "none"),
+                  streaming_closure_params=(json.loads(fluid.ds.getncattr("streaming_closure_params"))
+                                            if "streaming_closure_params" in fluid.ds.ncattrs()
+                                            else None))
         if F["reason"] is None:
             a, b, nper = F["window"] if F["window"] is not None else (None, None, 0)
             cmp = F["comparison"]

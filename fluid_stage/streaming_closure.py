@@ -297,8 +297,9 @@ def cli_main(argv=None) -> int:
     except ClosureError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
-    log.info("closure %s: |U_bed| max %.4f m/s, |u_s| max %.4f m/s, band %.4f m (%d rows), SPH "
+    log.info("closure %s: |U_bed| max %.4f m/s, |u_s| max %.4f m/s (progressive part max %.4f m/s "
+             "within L/2 of the wall), band %.4f m (%d rows), SPH "
              "band mean rms %.4f m/s replaced, %.1f s -> %s", MODEL, info["U_bed_max"],
-             info["u_edge_max"], info["band_height"], info["n_band_rows"],
+             info["u_edge_max"], info["u_progressive_max"], info["band_height"], info["n_band_rows"],
              info["sph_mean_band_rms"], info["wall_s"], args.out)
     return 0

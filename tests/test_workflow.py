@@ -164,6 +164,8 @@ def test_tiny_end_to_end_and_sediment_change_does_not_rerun_fluid(workdir):
     assert len(closed) == 1
     metrics = json.loads((res / "analysis/xie1/base/metrics.json").read_text())
     assert metrics["fluid"]["streaming_closure"] == "longuet_higgins_edge"
+    # the closure's parameters, schema defaults filled in, travel into the metrics
+    assert metrics["fluid"]["streaming_closure_params"]["progressive_smoothing_wavelengths"] == 0.25
     # a changed closure parameter: closure, sediment, analysis again; still no fluid
     nb["fluid"]["near_bed_streaming"]["band_dp"] = 1.5
     counts = _job_counts(_snakemake(workdir, "-n", "--configfile",
