@@ -189,7 +189,7 @@ def test_progressive_part_is_taken_on_the_flux_scale_not_from_a_noisy_phase():
     assert np.abs(exact_prog[bed]).max() > 0.05 * peak     # the flux part is there to be kept
     err = {}
     for sp in (0.0, 0.25):
-        _, _, u_edge, info = SC.compute_increment(
+        _, _, u_edge, _ = SC.compute_increment(
             x, z, phase, u_cycle, None, T, h, 0.01,
             {"progressive_smoothing_wavelengths": sp, "reference_height": zr / h})
         err[sp] = np.abs(u_edge[bed] - exact[bed]).max() / peak
