@@ -95,12 +95,23 @@ def provenance_attrs(stage: str, config: dict, inputs: dict | None = None) -> di
 
 
 def read_provenance(path) -> dict:
-    """The provenance attributes of an existing NetCDF file, for a downstream file's record."""
+    """The provenance attributes of an existing NetCDF file, for a downstream file's record.
+
+    Besides the attributes the writing stage set, this carries the record of every step that
+    rewrote the file in place afterwards (``<step>_provenance``: the streaming closure, a field
+    swap, a harmonic filter). Those steps copy the file they start from, attributes and all, so
+    without their records a closed field would read exactly like its raw field, or like the same
+    raw field closed with other parameters: a DEM checkpoint or extension base made on one would
+    be resumed on the other (sediment_stage.run._inputs_hash).
+    """
     import netCDF4
     with netCDF4.Dataset(path) as ds:
         keys = ("stage", "software_version", "git_commit", "config_json", "created",
                 "inputs_provenance", "case", "source")
-        out = {k: ds.getncattr(k) for k in keys if k in ds.ncattrs()}
+        names = ds.ncattrs()
+        out = {k: ds.getncattr(k) for k in keys if k in names}
+        out.update({k: ds.getncattr(k) for k in sorted(names)
+                    if k.endswith("_provenance") and k not in out})
     out["path"] = str(path)
     return out
 

@@ -76,7 +76,7 @@ def test_run_cli_writes_trajectory_file(files):
     assert not (files / "sed.nc.checkpoint.npz").exists()
 
 
-def _kill_after_checkpoint(files, cfg, out, monkeypatch, at=4, **run_kw):
+def _kill_after_checkpoint(files, cfg, out, monkeypatch, at=4, fluid_override=None, **run_kw):
     """Run until snapshot number ``at`` and die there (a checkpoint exists: interval 1e-9 s)."""
     calls = {"n": 0}
     orig = io.SedimentWriter.snapshot
@@ -89,7 +89,7 @@ def _kill_after_checkpoint(files, cfg, out, monkeypatch, at=4, **run_kw):
 
     monkeypatch.setattr(io.SedimentWriter, "snapshot", dying)
     with pytest.raises(KeyboardInterrupt):
-        runmod.run(cfg, files / "fluid.nc", files / "bed.nc", out, **run_kw)
+        runmod.run(cfg, fluid_override or files / "fluid.nc", files / "bed.nc", out, **run_kw)
     monkeypatch.setattr(io.SedimentWriter, "snapshot", orig)
     assert not out.exists()
     assert out.with_name(out.name + ".checkpoint.npz").exists()
@@ -138,6 +138,34 @@ def test_resume_refuses_a_checkpoint_of_other_inputs_and_auto_starts_over(files,
     with netCDF4.Dataset(ref) as a, netCDF4.Dataset(out) as b:
         assert a["time"].shape == b["time"].shape
         assert np.allclose(a["x"][:], b["x"][:], rtol=1e-6, atol=1e-12)
+
+
+def test_resume_refuses_a_field_rewritten_by_another_post_processing_step(files, tmp_path,
+                                                                         monkeypatch):
+    """The streaming closure (and the field swaps) copy the raw field file, attributes and all,
+    and add a record of their own (``<step>_provenance``). Two closed files made from one raw file
+    with other closure parameters differ only there, so that record must be part of the inputs a
+    checkpoint is checked against: once a checkpoint made on the old closure was resumed on the
+    new one (a 6 cm-bed run of test 2, caught by the log's "resumed from" at t = 11.2 s)."""
+    import shutil
+    cfg = config.validate(RUN)
+    closed = []
+    for name, width in (("closed_a.nc", 0.25), ("closed_b.nc", 0.0)):
+        p = tmp_path / name
+        shutil.copyfile(files / "fluid.nc", p)
+        with netCDF4.Dataset(p, "a") as ds:
+            ds.setncattr("streaming_closure_provenance", json.dumps(
+                {"stage": "fluid_stage.streaming_closure",
+                 "config_json": json.dumps({"progressive_smoothing_wavelengths": width})}))
+        closed.append(p)
+    out = tmp_path / "res.nc"
+    _kill_after_checkpoint(files, cfg, out, monkeypatch, fluid_override=closed[0])
+    with pytest.raises(ConfigError, match="other fluid or bed files"):
+        runmod.run(cfg, closed[1], files / "bed.nc", out, resume=True)
+    with pytest.raises(ConfigError, match="other fluid or bed files"):
+        runmod.run(cfg, files / "fluid.nc", files / "bed.nc", out, resume=True)   # the raw file
+    runmod.run(cfg, closed[0], files / "bed.nc", out, resume=True)                # its own: fine
+    assert out.exists()
 
 
 def test_resume_auto_continues_a_matching_checkpoint(files, tmp_path, monkeypatch, caplog):

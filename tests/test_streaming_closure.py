@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 import yaml
 
-from field_contract import check_field_file
+from field_contract import check_field_file, read_provenance
 from fluid_stage import streaming_closure as SC
 from fluid_stage import wave_theory as wt
 from fluid_stage.analytic import cli_main as analytic_main
@@ -67,6 +67,11 @@ def test_closure_on_the_exact_standing_wave_gives_longuet_higgins(tmp_path):
         new_u = ds["u"][:]
         assert ds.getncattr("streaming_closure") == SC.MODEL
         assert json.loads(ds.getncattr("streaming_closure_params"))["band_dp"] == 2.0
+    # a downstream file's record of this input tells it from the raw file and from other closures
+    rec = json.loads(read_provenance(out)["streaming_closure_provenance"])
+    assert rec["stage"] == "fluid_stage.streaming_closure"
+    assert json.loads(rec["config_json"])["band_dp"] == 2.0
+    assert "streaming_closure_provenance" not in read_provenance(raw)
     theory = wt.streaming_velocity_edge(x, H, k, om, h)
     delta = wt.stokes_layer_thickness(T)
     dp = float(info["band_height"]) / 2.0
