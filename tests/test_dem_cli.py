@@ -1,6 +1,7 @@
 """CLI, file layouts, resume, bad input (issue 3 items 3, 5, 6 and "Bad input")."""
 import json
 import re
+import shutil
 import subprocess
 import sys
 
@@ -147,7 +148,6 @@ def test_resume_refuses_a_field_rewritten_by_another_post_processing_step(files,
     with other closure parameters differ only there, so that record must be part of the inputs a
     checkpoint is checked against: once a checkpoint made on the old closure was resumed on the
     new one (a 6 cm-bed run of test 2, caught by the log's "resumed from" at t = 11.2 s)."""
-    import shutil
     cfg = config.validate(RUN)
     closed = []
     for name, width in (("closed_a.nc", 0.25), ("closed_b.nc", 0.0)):
