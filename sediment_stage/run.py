@@ -174,8 +174,9 @@ def run(cfg, fluid_path, bed_path, out, threads=1, resume=False, extend_from=Non
             # which a longer uninterrupted run has not: the next snapshot overwrites it
             k_snap -= 1
         resumed = True
-        log.info("%s at step %d (t = %.6g s)", f"extending {base[0]} to step {n_total} from"
-                 if extended else f"resumed from {ckpt}", s.step, s.time)
+        what = (f"extending {base[0]} to step {n_total}: continuing from its final state"
+                if extended else f"resumed from {ckpt}")
+        log.info("%s at step %d (t = %.6g s)", what, s.step, s.time)
     elif resume is True:
         log.warning("--resume: no checkpoint %s; starting from the beginning", ckpt)
     writer = SedimentWriter(out, s.n, s.diameter, 1 - s.free, o["sections"], attrs,
