@@ -6,8 +6,8 @@
 #       config/height_calibration.yaml config/bed_thickness_xie4.yaml --config 'cases=[xie4]'
 # (a separate file from config/bed_thickness.yaml so that tests 2-3 are not also run on 7 cm).
 # Result on the calibrated SPH flume with the current closure (docs/results.md § Status): 1.80 cm at 60 T (-55.1 % of
-# Xie; 1.84 cm on the 4 cm bed), 12.2 D of bed left under the hole, still growing; 2.55 cm at 120 T (-36.3 %),
-# equilibrium not yet identified (the fit extrapolates 3.51 cm, -12 %).
+# Xie; 1.84 cm on the 4 cm bed), 12.2 D of bed left under the hole, still growing; 2.55 cm at 120 T (-36.3 %);
+# 3.00 cm at 180 T (-25.1 %), the equilibrium identified: S_eq = 0.598 H = 3.29 cm (-17.7 %), T_s = 79 T.
 # The _120T and _180T sets extend the 60 T run (sediment_stage run --extend-from). On the analytic field
 # (no SPH: the DEM alone, 4,511 s for the 60 T leg on 2 cores), target the sets one after another:
 #   snakemake results/analysis/xie4/kn16_bed7cm_120T/metrics.json --profile profiles/default \
