@@ -131,7 +131,8 @@ def run(cfg, fluid_path, bed_path, out, threads=1, resume=False, extend_from=Non
     ihash = _inputs_hash(fluid_path, bed_path)
     base = None
     if extend_from is not None:
-        base = _extension_base(Path(extend_from), out, cfg, ihash, n_total, snap_every)
+        base = _extension_base(Path(extend_from), out, cfg, ihash, n_total, snap_every,
+                               fluid_path, bed_path)
     sm = src.summary
     attrs = {k: sm[k] for k in ("wave_T", "wave_H", "wave_h", "wave_L", "wave_k")}
     attrs.update(case=str(sm["case"]), grain_diameter=g["diameter"], grain_density=g["density"],
@@ -314,7 +315,37 @@ def changed_keys(a, b, prefix=""):
     return out
 
 
-def _extension_base(old, out, cfg, ihash, n_total, snap_every):
+def _inputs_difference(old, fluid_path, bed_path):
+    """Which input's provenance differs between the run ``old`` and this one, and in which keys:
+    '' when ``old`` has no record to compare, else ': fluid differs in created (A -> B), ...'.
+
+    A key in only one record is named as such: a file made by a version that did not record a
+    post-processing step's ``<step>_provenance`` cannot be proven to have used that step's output,
+    and is refused like any other input (start such a run over instead of extending it)."""
+    import netCDF4
+    with netCDF4.Dataset(old) as ds:
+        if "inputs_provenance" not in ds.ncattrs():
+            return ""
+        recorded = json.loads(str(ds.getncattr("inputs_provenance")))
+    parts = []
+    for name, path in (("fluid", fluid_path), ("bed", bed_path)):
+        was = {k: v for k, v in recorded.get(name, {}).items() if k != "path"}
+        now = {k: v for k, v in read_provenance(path).items() if k != "path"}
+        keys = []
+        for k in sorted(set(was) | set(now)):
+            if k not in was:
+                keys.append(f"{k} (not in the record of {old.name})")
+            elif k not in now:
+                keys.append(f"{k} (not in {Path(path).name})")
+            elif str(was[k]) != str(now[k]):
+                a, b = str(was[k]), str(now[k])
+                keys.append(f"{k} ({a} -> {b})" if len(a) + len(b) < 80 else k)
+        if keys:
+            parts.append(f"{name} differs in {', '.join(keys)}")
+    return (": " + "; ".join(parts)) if parts else ""
+
+
+def _extension_base(old, out, cfg, ihash, n_total, snap_every, fluid_path, bed_path):
     """Check that ``old`` can be extended to ``n_total`` steps by this run; return (old, state).
 
     Every refusal is a ConfigError naming what differs, raised before any compute or write."""
@@ -339,7 +370,8 @@ def _extension_base(old, out, cfg, ihash, n_total, snap_every):
         raise ConfigError(f"--extend-from {old}: the configuration differs in "
                           f"{', '.join(diff)}; an extension may change fluid.duration only")
     if str(st["inputs_hash"]) != ihash:
-        raise ConfigError(f"--extend-from {old}: it was made with other fluid or bed files")
+        raise ConfigError(f"--extend-from {old}: it was made with other fluid or bed files"
+                          f"{_inputs_difference(old, fluid_path, bed_path)}")
     step = int(st["step"])
     if step >= n_total:
         raise ConfigError(f"--extend-from {old}: it already ran {step} steps; fluid.duration "

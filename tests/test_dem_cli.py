@@ -281,7 +281,16 @@ def test_extension_refusals_name_what_differs(files, tmp_path):
     uniform_field(fluid2, U=0.25, x=(-0.01, 0.1), z=(-0.02, 0.05), t1=1.0)
     with netCDF4.Dataset(fluid2, "a") as ds:
         ds.created = "2000-01-01T00:00:00+00:00"
-    cases.append((_with_duration(0.04), fluid2, r"other fluid or bed files"))
+    cases.append((_with_duration(0.04), fluid2,
+                  r"other fluid or bed files: fluid differs in created \(.* -> 2000-01-01"))
+    # a closed field whose record the run lacks (made by a version that did not record the
+    # closure): named, so the user knows to start over rather than suspect another fluid
+    closed = tmp_path / "closed.nc"
+    shutil.copyfile(f, closed)
+    with netCDF4.Dataset(closed, "a") as ds:
+        ds.setncattr("streaming_closure_provenance", json.dumps({"stage": "closure"}))
+    cases.append((_with_duration(0.04), closed, r"fluid differs in streaming_closure_provenance "
+                                                r"\(not in the record of short.nc\)"))
     for cfg, fl, match in cases:
         with pytest.raises(ConfigError, match=match):
             runmod.run(cfg, fl, b, out, extend_from=short)
