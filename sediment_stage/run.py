@@ -265,11 +265,15 @@ def cfgmod_provenance(cfg, fluid_path, bed_path):
         inputs={"fluid": read_provenance(fluid_path), "bed": read_provenance(bed_path)})
 
 
+def _provenance_sans_path(path):
+    """An input file's provenance record without its path (a moved or renamed file is the same input)."""
+    return {k: v for k, v in read_provenance(path).items() if k != "path"}
+
+
 def _inputs_hash(fluid_path, bed_path):
     """Hash of the input files' provenance (stage, config, commit, creation time; not the path):
     a checkpoint is only resumed against the very fluid and bed files it was made from."""
-    prov = [{k: v for k, v in read_provenance(p).items() if k != "path"}
-            for p in (fluid_path, bed_path)]
+    prov = [_provenance_sans_path(p) for p in (fluid_path, bed_path)]
     return hashlib.sha256(json.dumps(prov, sort_keys=True, default=str).encode()).hexdigest()[:16]
 
 
@@ -330,7 +334,7 @@ def _inputs_difference(old, fluid_path, bed_path):
     parts = []
     for name, path in (("fluid", fluid_path), ("bed", bed_path)):
         was = {k: v for k, v in recorded.get(name, {}).items() if k != "path"}
-        now = {k: v for k, v in read_provenance(path).items() if k != "path"}
+        now = _provenance_sans_path(path)
         keys = []
         for k in sorted(set(was) | set(now)):
             if k not in was:
