@@ -539,7 +539,7 @@ def _sigterm(signum, frame):           # turn SIGTERM into an exception: the wri
 
 def run_flume(plan: FlumePlan, out, threads=None, max_wall_s=None) -> dict:
     """Run the flume of ``plan`` and write the field file ``out`` (atomic). Returns a summary
-    with timings (wall per simulated second, Python share of the wall time) and counts."""
+    with timings (wall per simulated second, Python share of the time loop's wall) and counts."""
     from fluid_stage.field_output import FieldRecorder, Gauges, Probes
     wall0 = _time.perf_counter()
     sim, info = build_flume(plan, threads)
@@ -576,6 +576,7 @@ def run_flume(plan: FlumePlan, out, threads=None, max_wall_s=None) -> dict:
     interval = plan.section["progress_interval_s"]
     try:
         rec.record(sim, 0.0, wm.xi, store=(i_store0 == 0))
+        loop0 = _time.perf_counter()       # the time loop: set-up and the first frame excluded
         for i_frame in range(1, n_frames_total + 1):
             for j in range(n_chunk):
                 t_now = sim.t
@@ -615,11 +616,16 @@ def run_flume(plan: FlumePlan, out, threads=None, max_wall_s=None) -> dict:
                 raise TimeoutError(f"flume: wall-time budget {max_wall_s} s exhausted at "
                                    f"t = {sim.t:.4g} s")
         wall_total = _time.perf_counter() - wall0
+        loop_wall = _time.perf_counter() - loop0
         summary = dict(path=str(out), n_particles=info["n_particles"], n_fluid=info["n_fluid"],
                        steps=sim.steps, t_end=sim.t, wall_s=wall_total, solver_wall_s=solver_wall,
                        wall_per_sim_s=wall_total / sim.t,
                        solver_wall_per_sim_s=solver_wall / sim.t,
-                       python_overhead_fraction=1.0 - solver_wall / wall_total,
+                       loop_wall_s=loop_wall,
+                       # the paddle loop's Python share: wall of the time loop outside the compiled
+                       # advance calls (set-up, particle generation and the recorder's first
+                       # frame, with their numba compiles, are not in it)
+                       python_overhead_fraction=1.0 - solver_wall / loop_wall,
                        chunks_per_frame=n_chunk, steps_per_chunk=sim.steps /
                        (n_frames_total * n_chunk), threads=sim.threads,
                        paddle_max_abs_xi=float(wm.max_abs_xi),
