@@ -381,6 +381,7 @@ def _analyze_and_write(tmp, out_dir, case, opts, fluid, sed, fluid_path, sedimen
         sd = S["scour_deposition"]
         meas = case.get("measured_Zs_m")
         fit = S["fit"]
+        clock = _f(float(sed.attrs["bed_clock_factor"])) if "bed_clock_factor" in sed.attrs else None
         sr = dict(
             grain_diameter=D, n_snapshots=int(S["t"].size), t_start=float(S["t"][0]),
             t_end=float(S["t"][-1]), duration_periods=float(S["t_rel"][-1]),
@@ -420,6 +421,15 @@ def _analyze_and_write(tmp, out_dir, case, opts, fluid, sed, fluid_path, sedimen
                               "minus floor_z in the scour window; floor_clearance_final: final z_b minus "
                               "floor_z at the Zs,m point"),
             free_thickness_needed_for_measured=_f(meas + opts["floor_margin_diameters"] * D) if meas else None,
+            bed_clock_factor=clock,
+            T_s_lab_periods=_f(S["saturation"]["tau"] * clock)
+            if clock and (S["saturation"] or {}).get("tau") else None,
+            bed_clock_definition=("bed_clock_factor: lab wave periods per model period of bed-load work, "
+                                  "sqrt(g'/g) (D_m/D_l)^1.5 from the sediment file (the representative grain "
+                                  "moves D_m/D_l times the lab flux per width at the lab's Shields number; "
+                                  "sediment_stage/similarity.py); T_s_lab_periods = tau x bed_clock_factor, "
+                                  "when tau is identified. None without a lab grain (shields_scaling off) or "
+                                  "in a file older than the attribute"),
         )
         tr = dict(
             suspended_ratio_cycle_mean=_f(S["ratio_mean"]),

@@ -42,7 +42,7 @@ from .config import ConfigError
 from .engine import FluidParams
 from .forcing import FluidSource
 from .io import SedimentWriter, read_bed, write_bed
-from .similarity import effective_parameters
+from .similarity import bed_clock_factor, effective_parameters
 
 log = logging.getLogger("sediment_stage")
 
@@ -149,6 +149,8 @@ def run(cfg, fluid_path, bed_path, out, threads=1, resume=False, extend_from=Non
                  snapshot_interval=snap_every * dt, diag_interval=diag_every * dt,
                  fluid_source=fl["source"], velocity_scale=eff.velocity_scale,
                  gravity_model=eff.gravity, nu_model=eff.nu, threads=threads,
+                 bed_clock_factor=bed_clock_factor(fl["shields_scaling"], g["diameter"],
+                                                   fl["lab_grain_diameter"], fl["gravity"], fl["nu"]),
                  freeze=int(fz["enabled"]), freeze_depth=fz["depth"],
                  freeze_thaw_depth=fz["thaw_depth"], freeze_speed=fz["speed"])
     attrs.update(cfgmod_provenance(cfg, fluid_path, bed_path))

@@ -12,7 +12,16 @@ file carries the lab flow. A scaling changes what the model grain feels so that 
   u* D/ν and the dimensionless grain size D* = D((s−1)g/ν²)^(1/3) all equal the lab's, hence
   also w_s/√((s−1)gD) and u*/w_s. This is the scaling that keeps both numbers, so the model
   grains go into suspension where the lab sand does (w_s,model = w_s,lab).
-  What it does not keep: the grain response time relative to the wave period (D_m/D_l longer).
+  What it does not keep: the grain response time relative to the wave period (D_m/D_l longer),
+  and so the bed's clock (``bed_clock_factor``).
+
+The bed's clock. Every scaling that keeps θ keeps, at one dimensionless flux q* = q/√((s−1) g' D³)
+(exactly, at grain scale, under ``gravity_viscosity``: every grain-scale number is the lab's), the
+flux per unit width q ∝ √(g' D_m³), where the lab grain has √(g D_l³). The hole is the same size in
+metres, so the model bed evolves bed_clock_factor = √(g'/g) (D_m/D_l)^(3/2) times faster per wave
+period than the lab bed: D_m/D_l (33 for 4 mm against 0.12 mm) under ``gravity`` and
+``gravity_viscosity``, (D_m/D_l)^(3/2) (192) under ``velocity``. One model period of bed-load work
+stands for that many lab periods (tests/test_dem_fluid.py measures q(8 mm)/q(4 mm) in the engine).
 
 Contacts are unchanged by every scaling (stiffness, friction and Δt depend on the model grain).
 """
@@ -47,6 +56,15 @@ def effective_parameters(scaling, model_diameter, lab_diameter, g=9.81, nu=1.0e-
     raise ValueError(f"shields_scaling={scaling!r}, allowed {SCALINGS}")
 
 
+def bed_clock_factor(scaling, model_diameter, lab_diameter, g=9.81, nu=1.0e-6):
+    """Lab wave periods per model period of bed-load work, √(g'/g) (D_m/D_l)^(3/2) (module
+    docstring); NaN where no lab grain is represented (``off``, or no lab diameter)."""
+    if scaling == "off" or not lab_diameter:
+        return math.nan
+    eff = effective_parameters(scaling, model_diameter, lab_diameter, g, nu)
+    return math.sqrt(eff.gravity / g) * (model_diameter / lab_diameter) ** 1.5
+
+
 def shields_number(u_star, diameter, grain_density, fluid_density=1000.0, g=9.81):
     """θ = u*²/((s−1) g D) (Eq. 23)."""
     return u_star ** 2 / ((grain_density / fluid_density - 1.0) * g * diameter)
@@ -70,4 +88,5 @@ def similarity_report(u_star, model_diameter, lab_diameter, grain_density, scali
         "settling_velocity_lab": ws_lab, "settling_velocity_model": ws_model,
         "ustar_over_ws_lab": u_star / ws_lab, "ustar_over_ws_model": us_model / ws_model,
         "velocity_scale": eff.velocity_scale, "gravity_model": eff.gravity, "nu_model": eff.nu,
+        "bed_clock_factor": bed_clock_factor(scaling, model_diameter, lab_diameter, g, nu),
     }

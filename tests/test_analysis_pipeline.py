@@ -79,6 +79,8 @@ def test_case_metrics_match_the_prescribed_answers(case_run):
     assert sat["n"] > 3 and sat["tau_fit"] > 0 and sat["identified"] == (b["S_eq"] is not None)
     if sat["identified"]:
         assert b["S_eq"] == pytest.approx(sat["s_eq"] * CASE["H"], rel=1e-12)
+    # a synthetic file represents no lab grain: no bed clock, no lab time scale
+    assert b["bed_clock_factor"] is None and b["T_s_lab_periods"] is None
     # the period-averaged series: trailing one-period mean of the prescribed a(t) (bed.py docstring)
     T, L, A, t0, t1 = CASE["T"], info["L"], info["amplitude"], info["t0"], info["t_end"]
     with open(out / "scour_time.csv") as fh:

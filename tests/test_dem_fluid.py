@@ -10,7 +10,8 @@ from sediment_stage.contact import grain_mass
 from sediment_stage.engine import DemSystem, Domain, FluidParams
 from sediment_stage.fluid_forces import settling_velocity
 from sediment_stage.forcing import FluidSource
-from sediment_stage.similarity import effective_parameters, shields_number, similarity_report
+from sediment_stage.similarity import (bed_clock_factor, effective_parameters, shields_number,
+                                       similarity_report)
 from sediment_stage.synthetic import uniform_field
 
 D = 0.004
@@ -122,6 +123,57 @@ def test_gravity_viscosity_scaling_keeps_ustar_over_ws():
     rg = similarity_report(0.0197, D, lab, 2650.0, "gravity_viscosity")
     assert rg["ustar_over_ws_model"] == pytest.approx(rg["ustar_over_ws_lab"], rel=1e-3)
     assert rv["ustar_over_ws_model"] < 0.5 * rv["ustar_over_ws_lab"]
+
+
+def _bed_load_flux(tmp_path, diameter, scaling, U=0.2, lab=1.2e-4, n_grain_times=40, spinup=10):
+    """Bed-averaged transport rate q [m²/s] (all modes) of a periodic 24 D x 5 D bed under a
+    uniform lab flow U, after a spin-up; times and the contact step in the grain's own time
+    D_m/sqrt(g D_l) (= sqrt(D/g') under gravity scaling), so that two sizes are similar."""
+    import netCDF4
+    from sediment_stage.run import prepare_bed, run
+    t_grain = diameter / math.sqrt(9.81 * lab)
+    duration = n_grain_times * t_grain
+    length = 24 * diameter
+    base = {"grain": {"diameter": diameter, "density": 2650.0},
+            "contact": {"dt": 1.8e-5 * diameter / D},
+            "bed": {"x0": 0.0, "x1": length, "thickness": 5 * diameter, "far_end": "periodic",
+                    "seed": 3, "ke_threshold": 1e-9}}
+    bed = tmp_path / f"bed_{diameter}.nc"
+    if not bed.exists():
+        prepare_bed(config.validate(base), bed, 1)
+    f = uniform_field(tmp_path / "u.nc", U=U, x=(-0.1, 0.5), z=(-0.1, 0.3), t1=20.0, nt=21)
+    cfg = config.validate(dict(base, fluid={
+        "source": "series", "t_start": 0.0, "duration": duration, "shields_scaling": scaling,
+        "lab_grain_diameter": lab, "exposure": "bed_following"},
+        output={"snapshot_interval": duration / 2, "diag_interval": t_grain / 4,
+                "sections": [length / 2], "progress_interval": 60.0}))
+    out = tmp_path / f"sed_{diameter}_{scaling}.nc"
+    run(cfg, f, bed, out, 1)
+    with netCDF4.Dataset(out) as ds:
+        t = ds["diag_time"][:]
+        rate = ds["transport_rate"][:].sum(axis=1)
+        clock = float(ds.getncattr("bed_clock_factor"))
+    return float(rate[t > spinup * t_grain].mean()), clock
+
+
+def test_representative_grain_bed_clock_runs_D_m_over_D_l_faster(tmp_path):
+    """The bed's clock (sediment_stage/similarity.py): at the lab's Shields number the model
+    grain's flux per width is q* sqrt(g' D_m³), so under gravity_viscosity (every grain-scale
+    number the lab's) q grows as D_m, and under velocity scaling (real g) as D_m^1.5: a model
+    period stands for bed_clock_factor lab periods. Measured in the engine with 4 and 8 mm
+    grains in one uniform lab flow: q(8)/q(4) = 1.98 and 2.80 (dimensional analysis: 2 and
+    2^1.5 = 2.83; +-10 %, the two halves of one run differ by 1-2 %)."""
+    lab = 1.2e-4
+    for scaling, exponent, measured in (("gravity_viscosity", 1.0, 1.98), ("velocity", 1.5, 2.80)):
+        q4, c4 = _bed_load_flux(tmp_path, 0.004, scaling)
+        q8, c8 = _bed_load_flux(tmp_path, 0.008, scaling)
+        assert q4 > 0.0 and q8 > 0.0
+        assert q8 / q4 == pytest.approx(2.0 ** exponent, rel=0.10), (scaling, q8 / q4, measured)
+        assert c8 / c4 == pytest.approx(2.0 ** exponent, rel=1e-12)
+    # the file's factor is the module's: 33.3 lab periods per model period for 4 mm / 0.12 mm
+    assert c4 == pytest.approx((0.004 / lab) ** 1.5, rel=1e-12)               # velocity, last
+    assert bed_clock_factor("gravity_viscosity", 0.004, lab) == pytest.approx(0.004 / lab, rel=1e-12)
+    assert math.isnan(bed_clock_factor("off", 0.004, lab))
 
 
 def test_solid_fraction_hindrance_excludes_self_and_slows_a_cloud(tmp_path):

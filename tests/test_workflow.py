@@ -113,6 +113,9 @@ def test_tiny_end_to_end_and_sediment_change_does_not_rerun_fluid(workdir):
     res = workdir / "results"
     metrics = json.loads((res / "analysis/xie1/base/metrics.json").read_text())
     assert metrics["case"] == "xie1" and metrics["wave"]["T"] == pytest.approx(1.17)
+    # the sediment file's bed clock travels into the metrics (sediment_stage/similarity.py:
+    # D_m/D_l under the default gravity_viscosity scaling, 4 mm for the lab's 0.12 mm)
+    assert metrics["bed"]["bed_clock_factor"] == pytest.approx(0.004 / 1.2e-4, rel=1e-9)
     assert (res / "analysis/table.csv").read_text().count("\n") >= 2
     assert any((res / "analysis/xie1/base/figures").glob("*.png"))
     assert (res / "paraview/xie1/base/grains.pvd").exists()
