@@ -34,7 +34,8 @@ from .io import AnalysisInputError
 COLUMNS = ["run", "case", "T", "H", "h", "L", "kh", "h_over_L", "Zs_m", "Zs_m_over_H", "measured_Zs_m",
            "error_vs_measured", "xie_formula_Zs_m", "error_vs_xie_formula", "deepest_scour_x_over_L",
            "deposition_x_over_L", "pattern_period_over_L", "power_law_a", "power_law_b",
-           "S_eq", "S_eq_over_H", "S_eq_T_s_periods", "S_eq_identified", "error_S_eq_vs_measured",
+           "S_eq", "S_eq_over_H", "S_eq_T_s_periods", "S_eq_T_s_lab_periods", "S_eq_identified",
+           "error_S_eq_vs_measured",
            "streaming_ratio", "streaming_direction_agreement", "suspended_ratio_L8",
            "duration_periods", "free_thickness", "floor_clearance_final_diameters",
            "checks_passed", "checks_failed"]
@@ -82,7 +83,8 @@ def row_of(m):
         deposition_x_over_L=b.get("deposition_x_over_L"),
         pattern_period_over_L=b.get("pattern_period_over_L"), power_law_a=pl.get("a"),
         power_law_b=pl.get("b"), S_eq=b.get("S_eq"), S_eq_over_H=sat.get("s_eq"),
-        S_eq_T_s_periods=sat.get("tau"), S_eq_identified=sat.get("identified"),
+        S_eq_T_s_periods=sat.get("tau"), S_eq_T_s_lab_periods=b.get("T_s_lab_periods"),
+        S_eq_identified=sat.get("identified"),
         error_S_eq_vs_measured=(b["S_eq"] / w["measured_Zs_m"] - 1)
         if b.get("S_eq") and w.get("measured_Zs_m") else None,
         free_thickness=b.get("free_thickness_in_scour_window"),
