@@ -15,8 +15,8 @@ schemes on the same scene.
 
 Reported: wall seconds per simulated second over the run after a compile warm-up (the number
 DualSPHysics' 72 s compares with), solver-only share, the Python overhead of the paddle loop
-(share of the time loop's wall outside ``Simulation.advance``), steps, ms per step, ns per neighbour pair, and,
-when the run is long enough (> spin-up), the standing-wave errors of
+(share of the time loop's wall outside ``Simulation.advance``), steps, ms per step, ns per
+neighbour pair, and, when the run is long enough (> spin-up), the standing-wave errors of
 :mod:`fluid_stage.flume_validation` (W3-W6, S1). ``--quick`` runs a coarse (dp = 0.025 m) short
 smoke version of the same scene. The last line is ``flume_wall_per_sim_s=<value>``.
 """

@@ -15,9 +15,10 @@ file carries the lab flow. A scaling changes what the model grain feels so that 
   What it does not keep: the grain response time relative to the wave period (D_m/D_l longer),
   and so the bed's clock (``bed_clock_factor``).
 
-The bed's clock. Every scaling that keeps θ keeps, at one dimensionless flux q* = q/√((s−1) g' D³)
-(exactly, at grain scale, under ``gravity_viscosity``: every grain-scale number is the lab's), the
-flux per unit width q ∝ √(g' D_m³), where the lab grain has √(g D_l³). The hole is the same size in
+The bed's clock. Every scaling that keeps θ gives, at one dimensionless flux
+q* = q/√((s−1) g' D³) (the lab's exactly under ``gravity_viscosity``, whose fluid forcing has
+every grain-scale number of the lab's), a flux per unit width q ∝ √(g' D_m³), where the lab
+grain has √(g D_l³). The hole is the same size in
 metres, so the model bed evolves bed_clock_factor = √(g'/g) (D_m/D_l)^(3/2) times faster per wave
 period than the lab bed: D_m/D_l (33 for 4 mm against 0.12 mm) under ``gravity`` and
 ``gravity_viscosity``, (D_m/D_l)^(3/2) (192) under ``velocity``. One model period of bed-load work
