@@ -4,10 +4,13 @@
 # own time D_m/sqrt(g D_l) doubles), so the contacts are the 4 mm runs' in grain units. It asks whether
 # the hole grows twice as fast per period and whether its equilibrium depth depends on the grain.
 # Over the cached xie2 fluid and closure of the current setup (docs/results.md § A coarser grain):
-#   snakemake results/analysis/xie2/d8mm_bed6cm/metrics.json results/analysis/xie2/d8mm_bed10cm/metrics.json \
+#   snakemake results/analysis/xie2/d8mm_bed6cm/metrics.json results/analysis/xie2/d8mm_bed10cm{,_seed2}/metrics.json \
 #       --rerun-triggers mtime --profile profiles/default --configfile config/paper.yaml config/kn16.yaml \
 #       config/height_calibration.yaml config/grain_size_xie2.yaml --config 'cases=[xie2]'
 sediment:
   sets:
     d8mm_bed6cm:  {grain.diameter: 0.008, contact.dt: 3.6e-5, bed.thickness: 0.06, duration_periods: 90}
     d8mm_bed10cm: {grain.diameter: 0.008, contact.dt: 3.6e-5, bed.thickness: 0.10, duration_periods: 120}
+    # the same on another random bed: the seed-to-seed spread of the 8 mm equilibrium
+    d8mm_bed10cm_seed2: {grain.diameter: 0.008, contact.dt: 3.6e-5, bed.thickness: 0.10, bed.seed: 2,
+                         duration_periods: 120}
