@@ -91,6 +91,27 @@ SCHEMA = {
                                 "description": "DEM substeps between fluid-force evaluations "
                                                "(multiple time stepping; 1 = every substep)"},
             "lab_grain_diameter": {**POS, "default": 1.2e-4, "description": "[m]"},
+            "turbulent_dispersion": {
+                "type": "object", "additionalProperties": False, "default": {},
+                "description": "random walk of the vertical fluid velocity a grain sees "
+                               "(kernels.dispersion_update): the stored field has no "
+                               "turbulence below its resolution, so without it no grain "
+                               "can be suspended",
+                "properties": {
+                    "model": {"enum": ["none", "langevin"], "default": "none",
+                              "description": "none: the stored field only; langevin: "
+                                             "w' = sigma_w zeta, zeta a unit Ornstein-Uhlenbeck "
+                                             "process with T_L = kappa u* z / sigma_w^2"},
+                    "sigma_w_over_ustar": {**POS, "default": 1.27,
+                                           "description": "sigma_w / u* (Nezu & Nakagawa 1993, "
+                                                          "near the bed)"},
+                    "roughness": {**POS, "default": 2.5,
+                                  "description": "[D] k_s of the log law u* = kappa |U| / "
+                                                 "ln(1 + z/z0), z0 = k_s/30, read at the "
+                                                 "sample point"},
+                    "seed": {"type": "integer", "minimum": 0, "default": 1,
+                             "description": "seed of the counter-based normal numbers"},
+                }},
             "case": {"type": "object", "default": {}, "properties": {
                 "T": POS, "H": POS, "h": POS}},
         }},

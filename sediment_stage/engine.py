@@ -18,6 +18,7 @@ MAX_NEIGHBOURS = 10
 LIFT_CODE = {"none": 0, "paper": 1, "vorticity": 2}
 DRAG_CODE = {"paper": 0, "schiller_naumann": 1}
 EXPOSURE_CODE = {"none": 0, "bed_following": 1}
+DISPERSION_CODE = {"none": 0, "langevin": 1}
 MODE_NAMES = ("bed_load", "saltation", "suspended")
 
 
@@ -72,6 +73,10 @@ class FluidParams:
     suspension_height: float = 3.0     # in grain diameters (mode classification)
     update_interval: int = 10          # substeps between fluid-force evaluations
     solid_fraction_max: float = 0.0    # > 0: hinder by the local solid fraction, 1 - phi/phi_max
+    dispersion: str = "none"           # turbulent dispersion: none | langevin (kernels.dispersion_update)
+    dispersion_sigma_w: float = 1.27   # sigma_w / u*
+    dispersion_roughness: float = 2.5  # k_s / D of the log law that gives u*
+    dispersion_seed: int = 1
 
 
 @dataclass
@@ -93,7 +98,7 @@ class DemSystem:
         self.xb, self.zb = self.x.copy(), self.z.copy()
         self.vxb, self.vzb, self.omb = np.zeros(n), np.zeros(n), np.zeros(n)
         self.hx, self.hz, self.ho = np.zeros(n), np.zeros(n), np.zeros(n)
-        self.ff = np.zeros((n, 2))          # held fluid force (multiple time stepping)
+        self.ff = np.zeros((n, 3))          # held fluid force (multiple time stepping), ζ
         d = f64(np.broadcast_to(diameter, (n,)))
         self.diameter = d.copy()
         self.radius = 0.5 * d
@@ -222,7 +227,10 @@ class DemSystem:
                          LIFT_CODE[fl.lift_model], DRAG_CODE[fl.drag_law], fl.velocity_scale,
                          EXPOSURE_CODE[fl.exposure], fl.hindrance_length * d,
                          fl.sample_height * d, fl.z_ref, 0.0, t_a, t_b, g[0], g[1], g[2], g[3],
-                         fl.suspension_height * d, fl.solid_fraction_max], dtype=np.float64)
+                         fl.suspension_height * d, fl.solid_fraction_max,
+                         float(DISPERSION_CODE[fl.dispersion]), fl.dispersion_sigma_w,
+                         fl.dispersion_roughness * d / 30.0, float(fl.dispersion_seed),
+                         max(1, int(fl.update_interval)) * self.dt], dtype=np.float64)
 
     @property
     def _serial(self):
@@ -420,6 +428,10 @@ class DemSystem:
         for k in self.STATE:
             if k in ("free", "frozen", "slow") and k not in st:
                 continue                    # a checkpoint from before the freeze shortcut
+            if k == "ff" and np.shape(st[k])[1] == 2:   # from before the dispersion's ζ
+                self.ff[:, :2] = st[k]
+                self.ff[:, 2] = 0.0
+                continue
             getattr(self, k)[...] = st[k]
         self.step = int(st["step"])
         self.t_start = float(st["t_start"])

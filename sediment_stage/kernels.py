@@ -31,7 +31,10 @@ Parameter arrays (all float64, unpacked into named locals at the top of ``partic
   dom domain: x_left, x_right, z_bottom, periodic (0/1), period, skin, cell_size
   fp  fluid: on (0/1), rho_f, nu, A2, C_L, lift_model (0 none, 1 paper, 2 vorticity),
       drag_law (0 paper, 1 schiller_naumann), velocity_scale, exposure (0 none, 1 bed_following),
-      hindrance_length, sample_height, z_ref, t_a, t_b, xg0, dxg, zg0, dzg, suspension_height
+      hindrance_length, sample_height, z_ref, t_a, t_b, xg0, dxg, zg0, dzg, suspension_height,
+      solid_fraction_max, dispersion (0 none, 1 langevin), sigma_w/u*, z0 of the dispersion's
+      log law (m), dispersion seed, fluid-update interval (s)
+  ff  held fluid force per grain (fx, fz) and the grain's normalised vertical fluctuation ζ
   hb  health bounds: max_overlap (m), max_speed (m/s)
 """
 import math
@@ -164,6 +167,61 @@ def solid_fraction_at(xq, zq, phi, x0, z0, h, own_area):
     return max(bilinear(phi, px, pz, ix, iz) - own_area * wsq, 0.0)
 
 
+KAPPA = 0.41                 # von Kármán constant (same as the synthetic log-law fields)
+_GOLDEN = np.uint64(0x9E3779B97F4A7C15)
+_MIX_A = np.uint64(0xBF58476D1CE4E5B9)
+_MIX_B = np.uint64(0x94D049BB133111EB)
+_PRIME_STEP = np.uint64(0xD6E8FEB86659FD93)
+
+
+@njit(**JIT_INLINE)
+def _mix64(z):
+    """splitmix64 finaliser: a bijective 64-bit hash (Steele, Lea & Flood 2014)."""
+    z = (z ^ (z >> np.uint64(30))) * _MIX_A
+    z = (z ^ (z >> np.uint64(27))) * _MIX_B
+    return z ^ (z >> np.uint64(31))
+
+
+@njit(**JIT_INLINE)
+def hashed_normal(seed, i, step):
+    """A standard normal number that is a pure function of (seed, grain, global step).
+
+    Counter-based (no generator state): the same for one thread or many, and after a resume, so a
+    run with the random walk stays bit-reproducible and ``--resume`` still equals an uninterrupted
+    run. Two splitmix64 hashes give two uniforms, Box–Muller gives the normal."""
+    h1 = _mix64(np.uint64(seed) * _GOLDEN + np.uint64(i))
+    h1 = _mix64(h1 ^ (np.uint64(step) * _PRIME_STEP))
+    h2 = _mix64(h1 + _GOLDEN)
+    u1 = (np.float64(h1 >> np.uint64(11)) + 1.0) * 1.1102230246251565e-16     # (0, 1]
+    u2 = np.float64(h2 >> np.uint64(11)) * 1.1102230246251565e-16             # [0, 1)
+    return math.sqrt(-2.0 * math.log(u1)) * math.cos(2.0 * math.pi * u2)
+
+
+@njit(**JIT_INLINE)
+def dispersion_update(zeta, speed, z_above, z0, c_sigma, dt_f, xi):
+    """Turbulent dispersion, ``fluid.turbulent_dispersion.model: langevin`` (the one place).
+
+    The vertical fluid velocity a grain sees is w + w', w' = σ_w ζ, with ζ a unit
+    Ornstein–Uhlenbeck process along the grain's path (continuous random walk; Thomson 1987 with a
+    height-independent σ_w, which is well mixed for tracers):
+      u* = κ |U| / ln(1 + z/z0)      the rough-wall log law read at the sample point (z above the
+                                     local bed, |U| the sampled speed; z0 = k_s/30);
+      σ_w = c_σ u*                   (c_σ = 1.27 near the bed, Nezu & Nakagawa 1993);
+      T_L = κ u* z / σ_w²            so that σ_w² T_L = κ u* z, the log layer's eddy viscosity;
+      ζ ← ζ e^(−Δt/T_L) + √(1 − e^(−2Δt/T_L)) ξ,  ξ ~ N(0, 1), Δt the fluid-update interval.
+    A tracer released in a log layer then spreads with diffusivity κ u* z, and settling grains
+    reach the Rouse profile c ∝ z^(−w_s/(κ u*)) (tests/test_dem_fluid.py). Returns (ζ, σ_w).
+    """
+    if speed <= 0.0 or z_above <= 0.0:
+        return zeta, 0.0
+    u_star = KAPPA * speed / math.log(1.0 + z_above / z0)
+    sigma = c_sigma * u_star
+    t_l = KAPPA * z_above / (c_sigma * c_sigma * u_star)
+    f = math.exp(-dt_f / t_l)
+    zeta = f * zeta + math.sqrt(max(1.0 - f * f, 0.0)) * xi
+    return zeta, sigma
+
+
 @njit(**JIT_INNER)
 def exposure_bed_following(zi, ri, zsurf, z_ref, hindrance_length, sample_height):
     """Exposure model 'bed_following' (DESIGN §5.1): (z at which the field is sampled, hindrance).
@@ -188,8 +246,9 @@ def exposure_bed_following(zi, ri, zsurf, z_ref, hindrance_length, sample_height
 @njit(**JIT_INNER)  # not IR-inlined (numba refuses this many arguments); evaluated every 10 steps
 def fluid_force(xi, zi, vxi, vzi, ri, u0, w0, u1, w1, a, xg0, dxg, zg0, dzg, rho_f, nu, area2,
                 c_lift, lift_model, drag_law, vscale, exposure, zsurf, z_ref, hind_len, sample_h,
-                phi, phi_x0, phi_z0, phi_h, phi_max, is_moving):
-    """Drag, lift (Eqs. 19–20) on grain i; returns (fx, fz).
+                phi, phi_x0, phi_z0, phi_h, phi_max, is_moving, zeta, disp_on, c_sigma, z0_disp,
+                dt_f, xi_n):
+    """Drag, lift (Eqs. 19–20) on grain i; returns (fx, fz, ζ).
 
     Drag: ρ/2 C_D A2 D² |u_r| u_r. Lift 'paper' (Eqs. 19–20 as printed, with the length D that the
     printed term lacks for dimensions): F_x = ρ/2 C_L A2 D³ w_r ∂u_r/∂z, F_z = ρ/2 C_L A2 D³ u_r ∂w_r/∂x.
@@ -198,6 +257,8 @@ def fluid_force(xi, zi, vxi, vzi, ri, u0, w0, u1, w1, a, xg0, dxg, zg0, dzg, rho
     caller (net weight and inertial mass). With phi_max > 0 the fluid velocity is further hindered
     by the local solid fraction φ of grains in motion (cloud-in-cell, cells of 2D):
     × max(0, 1 − φ/φ_max), a stand-in for the momentum the moving layer takes from the flow.
+    With ``disp_on`` the vertical velocity gains the random-walk fluctuation of
+    :func:`dispersion_update` (hindered like the mean flow); ζ is returned updated.
     """
     d = 2.0 * ri
     if exposure == 1:
@@ -219,6 +280,11 @@ def fluid_force(xi, zi, vxi, vzi, ri, u0, w0, u1, w1, a, xg0, dxg, zg0, dzg, rho
     s = vscale * hind
     ur = s * u - vxi
     wr = s * w - vzi
+    if disp_on != 0 and hind > 1e-6:
+        z_above = max(zq - z_ref, 0.5 * d)
+        zeta, sigma_w = dispersion_update(zeta, vscale * math.sqrt(u * u + w * w), z_above,
+                                          z0_disp, c_sigma, dt_f, xi_n)
+        wr += hind * sigma_w * zeta
     speed = math.sqrt(ur * ur + wr * wr)
     cdu = drag_coefficient_factor(speed, d, nu, drag_law)
     coef = 0.5 * rho_f * area2 * d * d * cdu
@@ -233,14 +299,14 @@ def fluid_force(xi, zi, vxi, vzi, ri, u0, w0, u1, w1, a, xg0, dxg, zg0, dzg, rho
             om = s * (dudz - dwdx)
             fx -= cl * wr * om
             fz += cl * ur * om
-    return fx, fz
+    return fx, fz, zeta
 
 
 # ---------------------------------------------------------------------------------------------
 # one particle, one substep (force + update fused)
 # ---------------------------------------------------------------------------------------------
 @njit(**JIT_INNER)
-def particle_range(i0, i1, dt, t, fluid_now, ff, xr, zr, vxr, vzr, omr, xw, zw, vxw, vzw, omw,
+def particle_range(i0, i1, dt, t, fluid_now, gstep, ff, xr, zr, vxr, vzr, omr, xw, zw, vxw, vzw, omw,
                    hx, hz, ho,
                   radius, inv_mt, inv_inertia, weight, mass, inertia, vol_w, free,
                   nbr, nnbr, spring, wall_spring, xref, zref, disp2,
@@ -281,6 +347,11 @@ def particle_range(i0, i1, dt, t, fluid_now, ff, xr, zr, vxr, vzr, omr, xw, zw, 
     z_ref = fp[12]
     susp_h = fp[19]
     phi_max = fp[20]
+    disp_on = int(fp[21])
+    c_sigma = fp[22]
+    z0_disp = fp[23]
+    disp_seed = np.int64(fp[24])
+    dt_f = fp[25]
     ov_bound = hb[0]
     speed_bound2 = hb[1] * hb[1]
     nsec = sections.size
@@ -428,13 +499,16 @@ def particle_range(i0, i1, dt, t, fluid_now, ff, xr, zr, vxr, vzr, omr, xw, zw, 
         if fluid_on:
             if fluid_now:     # multiple time stepping: fluid force held for update_interval steps
                 zsurf = surface_height(xi, zs, col_x0, col_dx)
-                ffx, ffz = fluid_force(xi, zi, vxi, vzi, ri, u0, w0, u1, w1, a, xg0, dxg, zg0,
-                                       dzg, rho_f, nu, area2, c_lift, lift_model, drag_law,
-                                       vscale, exposure, zsurf, z_ref, hind_len, sample_h,
-                                       phi, col_x0, z_bottom, 2.0 * col_dx, phi_max,
-                                       moving[i])
+                xi_n = hashed_normal(disp_seed, i, gstep) if disp_on != 0 else 0.0
+                ffx, ffz, zeta = fluid_force(xi, zi, vxi, vzi, ri, u0, w0, u1, w1, a, xg0, dxg,
+                                             zg0, dzg, rho_f, nu, area2, c_lift, lift_model,
+                                             drag_law, vscale, exposure, zsurf, z_ref, hind_len,
+                                             sample_h, phi, col_x0, z_bottom, 2.0 * col_dx,
+                                             phi_max, moving[i], ff[i, 2], disp_on, c_sigma,
+                                             z0_disp, dt_f, xi_n)
                 ff[i, 0] = ffx
                 ff[i, 1] = ffz
+                ff[i, 2] = zeta
             fx += ff[i, 0]
             fz += ff[i, 1]
         # update (inertial mass includes added mass C_M ρ V, Eq. 19; rotation Eq. 21):
@@ -900,7 +974,7 @@ def advance_serial(n_steps, step0, n_fluid, ff, dt, t0, x, z, vx, vz, om, xb, zb
             if half == 2:
                 pair_forces_range(0, n, dt, x, z, vx, vz, om, radius, free, nbr, nnbr, spring,
                                   cp, dom, acc)
-            bad, need = particle_range(0, n, dt, t, fluid_now, ff,
+            bad, need = particle_range(0, n, dt, t, fluid_now, step0 + step, ff,
                                x, z, vx, vz, om, xb, zb, vxb, vzb, omb, hx, hz, ho,
                               radius, inv_mt, inv_inertia, weight, mass, inertia, vol_w, free,
                               nbr, nnbr, spring, wall_spring, xref, zref, disp2,
@@ -911,7 +985,7 @@ def advance_serial(n_steps, step0, n_fluid, ff, dt, t0, x, z, vx, vz, om, xb, zb
             if half == 2:
                 pair_forces_range(0, n, dt, xb, zb, vxb, vzb, omb, radius, free, nbr, nnbr, spring,
                                   cp, dom, acc)
-            bad, need = particle_range(0, n, dt, t, fluid_now, ff,
+            bad, need = particle_range(0, n, dt, t, fluid_now, step0 + step, ff,
                                xb, zb, vxb, vzb, omb, x, z, vx, vz, om, hx, hz, ho,
                               radius, inv_mt, inv_inertia, weight, mass, inertia, vol_w, free,
                               nbr, nnbr, spring, wall_spring, xref, zref, disp2,
@@ -970,7 +1044,7 @@ def advance_parallel(n_steps, step0, n_fluid, ff, dt, t0, x, z, vx, vz, om, xb, 
                                   radius, free, nbr, nnbr, spring, cp, dom, acc_t[b])
             for b in prange(nblk):
                 gather_blocks(b * BLOCK, min(n, (b + 1) * BLOCK), acc_t, acc)
-                particle_range(b * BLOCK, min(n, (b + 1) * BLOCK), dt, t, fluid_now, ff,
+                particle_range(b * BLOCK, min(n, (b + 1) * BLOCK), dt, t, fluid_now, step0 + step, ff,
                                x, z, vx, vz, om, xb, zb, vxb, vzb, omb, hx, hz, ho,
                               radius, inv_mt, inv_inertia, weight, mass, inertia, vol_w, free,
                               nbr, nnbr, spring, wall_spring, xref, zref, disp2,
@@ -983,7 +1057,7 @@ def advance_parallel(n_steps, step0, n_fluid, ff, dt, t0, x, z, vx, vz, om, xb, 
                                   radius, free, nbr, nnbr, spring, cp, dom, acc_t[b])
             for b in prange(nblk):
                 gather_blocks(b * BLOCK, min(n, (b + 1) * BLOCK), acc_t, acc)
-                particle_range(b * BLOCK, min(n, (b + 1) * BLOCK), dt, t, fluid_now, ff,
+                particle_range(b * BLOCK, min(n, (b + 1) * BLOCK), dt, t, fluid_now, step0 + step, ff,
                                xb, zb, vxb, vzb, omb, x, z, vx, vz, om, hx, hz, ho,
                               radius, inv_mt, inv_inertia, weight, mass, inertia, vol_w, free,
                               nbr, nnbr, spring, wall_spring, xref, zref, disp2,

@@ -90,7 +90,11 @@ def build_run_system(cfg, bedd, threads=1):
                         sample_height=fl["sample_height"], z_ref=float(a["bed_surface_z"]),
                         suspension_height=o["suspension_height"],
                         update_interval=fl["update_interval"],
-                        solid_fraction_max=fl["solid_fraction_max"])
+                        solid_fraction_max=fl["solid_fraction_max"],
+                        dispersion=fl["turbulent_dispersion"]["model"],
+                        dispersion_sigma_w=fl["turbulent_dispersion"]["sigma_w_over_ustar"],
+                        dispersion_roughness=fl["turbulent_dispersion"]["roughness"],
+                        dispersion_seed=fl["turbulent_dispersion"]["seed"])
     run_cfg = dict(cfg)
     run_cfg["bed"] = dict(cfg["bed"], x0=float(a["bed_x0"]), x1=float(a["bed_x1"]),
                           far_end=str(a["far_end"]))
@@ -151,6 +155,8 @@ def run(cfg, fluid_path, bed_path, out, threads=1, resume=False, extend_from=Non
                  gravity_model=eff.gravity, nu_model=eff.nu, threads=threads,
                  bed_clock_factor=bed_clock_factor(fl["shields_scaling"], g["diameter"],
                                                    fl["lab_grain_diameter"], fl["gravity"], fl["nu"]),
+                 turbulent_dispersion=fl["turbulent_dispersion"]["model"],
+                 turbulent_dispersion_params=json.dumps(fl["turbulent_dispersion"], sort_keys=True),
                  freeze=int(fz["enabled"]), freeze_depth=fz["depth"],
                  freeze_thaw_depth=fz["thaw_depth"], freeze_speed=fz["speed"])
     attrs.update(cfgmod_provenance(cfg, fluid_path, bed_path))
