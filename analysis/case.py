@@ -432,6 +432,9 @@ def _analyze_and_write(tmp, out_dir, case, opts, fluid, sed, fluid_path, sedimen
                                   "in a file older than the attribute"),
         )
         tr = dict(
+            # the DEM's random walk of the fluid velocity (sediment_stage kernels.dispersion_update);
+            # a file older than the attribute was made without it
+            turbulent_dispersion=str(sed.attrs.get("turbulent_dispersion", "none")),
             suspended_ratio_cycle_mean=_f(S["ratio_mean"]),
             suspended_ratio_reason=None if math.isfinite(S["ratio_mean"]) else
             "no free grain moved in the window around L/8 during the cycle window",

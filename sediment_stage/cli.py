@@ -1,4 +1,4 @@
-"""Command line: ``python -m sediment_stage {bed,run,validate-bedload}``."""
+"""Command line: ``python -m sediment_stage {bed,run,validate-bedload,validate-dispersion}``."""
 from __future__ import annotations
 
 import argparse
@@ -45,6 +45,11 @@ def main(argv=None):
                    help="fluid.sample_height values [D] to run")
     v.add_argument("--solid-fraction-max", type=float, default=0.6,
                    help="fluid.solid_fraction_max (default 0.6 as in the config; 0: off)")
+    vd = sub.add_parser("validate-dispersion",
+                        help="the random walk's Rouse profile in a log layer (tracers and the "
+                             "flume's representative grain)")
+    vd.add_argument("--out", default="results/validation/dispersion_rouse.json")
+    vd.add_argument("--duration", type=float, default=90.0, help="simulated seconds per run")
     a = p.parse_args(argv)
     logging.basicConfig(level=logging.INFO, stream=sys.stderr,
                         format="%(asctime)s %(name)s %(levelname)s %(message)s")
@@ -58,6 +63,9 @@ def main(argv=None):
             from .run import run
             run(load(a.config), a.fluid, a.bed, a.out, a.threads,
                 "auto" if a.resume_auto else a.resume, extend_from=a.extend_from)
+        elif a.cmd == "validate-dispersion":
+            from .validation_dispersion import main as dmain
+            dmain(a.out, a.duration)
         else:
             from .validation import main as vmain
             vmain(a.out, a.threads, a.quick, tuple(a.sample_height), a.solid_fraction_max)

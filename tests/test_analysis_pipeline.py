@@ -112,6 +112,7 @@ def test_case_metrics_match_the_prescribed_answers(case_run):
     assert f["fig4_point"]["amplitude_ratio"] == pytest.approx(1.0, abs=2e-3)
     t = m["transport"]
     assert t["suspended_ratio_cycle_mean"] == pytest.approx(0.5, abs=1e-6)
+    assert t["turbulent_dispersion"] == "none"      # a file without the attribute
     with open(out / "suspended_cycle.csv") as fh:
         rows = list(csv.DictReader(fh))
     assert len(rows) == 12

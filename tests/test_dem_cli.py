@@ -96,11 +96,16 @@ def _kill_after_checkpoint(files, cfg, out, monkeypatch, at=4, fluid_override=No
     assert out.with_name(out.name + ".checkpoint.npz").exists()
 
 
-def test_resume_equals_uninterrupted(files, monkeypatch):
-    cfg = config.validate(RUN)
-    ref = files / "ref.nc"
+@pytest.mark.parametrize("dispersion", ["none", "langevin"])
+def test_resume_equals_uninterrupted(files, monkeypatch, dispersion):
+    """With the random walk too: its normals are a hash of (seed, grain, step), and ζ is in the
+    checkpoint (engine.DemSystem.ff)."""
+    run_cfg = json.loads(json.dumps(RUN))
+    run_cfg["fluid"]["turbulent_dispersion"] = {"model": dispersion}
+    cfg = config.validate(run_cfg)
+    ref = files / f"ref_{dispersion}.nc"
     runmod.run(cfg, files / "fluid.nc", files / "bed.nc", ref)
-    out = files / "res.nc"
+    out = files / f"res_{dispersion}.nc"
     _kill_after_checkpoint(files, cfg, out, monkeypatch)
     runmod.run(cfg, files / "fluid.nc", files / "bed.nc", out, resume=True)
     with netCDF4.Dataset(ref) as a, netCDF4.Dataset(out) as b:
@@ -108,6 +113,7 @@ def test_resume_equals_uninterrupted(files, monkeypatch):
                   "transport_rate"):
             assert a[v].shape == b[v].shape, v
             assert np.allclose(a[v][:], b[v][:], rtol=1e-6, atol=1e-12), v
+        assert a.turbulent_dispersion == dispersion
 
 
 def test_resume_refuses_a_checkpoint_of_other_inputs_and_auto_starts_over(files, tmp_path,

@@ -8,11 +8,11 @@ import pytest
 
 from sediment_stage import config
 from sediment_stage.config import ConfigError
-from sediment_stage.engine import DemSystem, Domain, FluidParams
-from sediment_stage.fluid_forces import settling_velocity
+from sediment_stage.engine import FluidParams
 from sediment_stage.forcing import FluidSource
 from sediment_stage.kernels import KAPPA, dispersion_update, hashed_normal
-from sediment_stage.synthetic import log_law_field, uniform_field
+from sediment_stage.synthetic import uniform_field
+from sediment_stage.validation_dispersion import profile_exponent, rouse_cloud
 
 D = 0.004
 
@@ -56,60 +56,17 @@ def test_langevin_process_has_sigma_w_and_the_lagrangian_time_scale():
     assert dispersion_update(0.7, 0.0, z, z0, c_sigma, dt, 1.0) == (0.7, 0.0)
 
 
-def _rouse_cloud(tmp, u_star, nu, gravity, duration, n=400, width=2.0, seed=1):
-    """Dilute grains over a wall in a steady log-law flow with the random walk on; returns the
-    time-averaged centre heights after duration/4 and the Rouse number P = w_s/(κ u*). The
-    grains start on the Rouse profile itself (from 0.5 D to 25 D), so the test measures whether
-    the model keeps it, not how fast it gets there."""
-    f = log_law_field(tmp / f"rouse_{u_star}.nc", u_star, D, x=(-0.01, width + 0.01),
-                      z_top=0.5, dz=0.001, t1=10.0, nt=11)
-    cfg = config.validate({"grain": {"diameter": D}, "contact": {"dt": 2e-5},
-                           "bed": {"x0": 0.0, "x1": width, "far_end": "periodic"},
-                           "fluid": {"source": "series"}})
-    src = FluidSource(f, cfg, 0.0, width, D)
-    ws = settling_velocity(D, 2650.0, nu=nu, g=gravity)
-    P = ws / (KAPPA * u_star)
-    rng = np.random.default_rng(seed)
-    lo, hi = 0.5 * D, 25 * D                           # inverse CDF of c ∝ z^(−P) on [lo, hi]
-    q = rng.uniform(size=n)
-    z = (lo ** (1 - P) + q * (hi ** (1 - P) - lo ** (1 - P))) ** (1 / (1 - P))
-    x = (np.arange(n) + 0.5) * width / n               # 5 mm apart: no two grains touch
-    fl = FluidParams(on=True, submerged=True, nu=nu, exposure="none", lift_model="none",
-                     dispersion="langevin")
-    s = DemSystem(x, z, D, np.zeros(n, np.int8), 2650.0, config.contact_parameters(cfg),
-                  Domain(0.0, width, 0.0, periodic=True, skin=0.4 * D), 2e-5, gravity=gravity,
-                  fluid=fl)
-    s.rebuild()
-    frames = src.bracket(0.0)                         # steady field: one pair of frames
-    heights = []
-    while s.time < duration:
-        s.advance(2500, frames)
-        if s.time > duration / 4:
-            heights.append(s.z.copy())
-    src.close()
-    return np.concatenate(heights), P
-
-
-def _profile_exponent(heights):
-    """−d ln c / d ln z of the height histogram between 2 D and 20 D (log-spaced bins)."""
-    edges = D * np.array([2, 3, 4, 6, 8, 11, 15, 20])
-    cnt, _ = np.histogram(heights, edges)
-    assert np.all(cnt > 50), cnt
-    zc = np.sqrt(edges[1:] * edges[:-1])
-    return -np.polyfit(np.log(zc), np.log(cnt / np.diff(edges)), 1)[0]
-
-
 def test_settling_tracers_keep_the_rouse_profile(tmp_path):
     """Rouse (1937): in a log layer, eddy diffusivity K = κ u* z, grains settling at w_s have the
     steady profile c ∝ z^(−P), P = w_s/(κ u*). The random walk's diffusivity is σ_w² T_L = κ u* z
-    by construction; here it is checked end to end through the engine (drag, settling, the wall)
-    with grains light enough to follow the fluid (Stokes number τ_p/T_L = 0.011 at 5 D; a viscous
+    by construction; here it is checked end to end through the engine (drag, settling, the wall;
+    sediment_stage/validation_dispersion.py, which also runs the flume's grain) with grains light enough to follow the fluid (Stokes number τ_p/T_L = 0.011 at 5 D; a viscous
     fluid ν = 1e-3 m²/s, w_s = 0.0144 m/s, P = 1.78 at u* = 0.0197 m/s, the paper's Table 1 u*).
     Measured (40 s, 400 grains): exponent 1.84 and 1.92 on two seeds (+3.7 %, +7.7 % of P);
     90 s from a uniform start gave 1.86 (+4.5 %). Tolerance ±15 %."""
-    heights, P = _rouse_cloud(tmp_path, 0.0197, 1e-3, 9.81, 40.0)
-    assert P == pytest.approx(1.78, abs=0.01)
-    assert _profile_exponent(heights) == pytest.approx(P, rel=0.15)
+    heights, P, info = rouse_cloud(tmp_path, 0.0197, 1e-3, 9.81, 40.0)
+    assert P == pytest.approx(1.78, abs=0.01) and info["stokes_at_5D"] < 0.02
+    assert profile_exponent(heights) == pytest.approx(P, rel=0.15)
 
 
 def test_dispersion_off_is_the_stored_field_and_bad_model_is_refused(tmp_path):

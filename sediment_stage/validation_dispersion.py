@@ -1,0 +1,136 @@
+"""Turbulent-dispersion validation: the Rouse (1937) profile of settling grains in a log layer.
+
+``python -m sediment_stage validate-dispersion --out results/validation/dispersion_rouse.json``
+writes JSON and a PNG (same stem). Dilute grains (5 mm apart along x, no contacts between them)
+over a wall in a steady rough-wall log law u(z) = (u*/κ) ln(1 + z/z0), with the random walk of
+``fluid.turbulent_dispersion.model: langevin`` (kernels.dispersion_update). Its diffusivity is
+σ_w² T_L = κ u* z, so settling tracers keep c ∝ z^(−P), P = w_s/(κ u*): the grains start on that
+profile (0.5 D to 25 D) and the exponent of the time-averaged profile between 2 D and 20 D is
+compared with P. Two regimes, each on two seeds, u* = 0.0197 m/s (the paper's Table 1):
+
+* ``tracer``: ν = 1e-3 m²/s, real g: w_s = 0.0144 m/s, P = 1.78, Stokes number τ_p/T_L = 0.011
+  at 5 D: the limit the Rouse profile is for (the test in tests/test_dem_dispersion.py);
+* ``representative_grain``: the flume's 4 mm grain under ``gravity_viscosity`` scaling for the
+  0.12 mm lab sand (g' = g D_l/D_m, ν' = ν D_m/D_l): w_s = the lab's 0.0126 m/s, P = 1.56, and
+  τ_p/T_L = 0.33 at 5 D (the lab sand's own value at the same height in grains: the scaling keeps
+  it). Grains that do not follow the fluid's fluctuations diffuse less near the bed, where T_L is
+  short, so the profile is expected steeper than Rouse's; this measures by how much.
+"""
+from __future__ import annotations
+
+import json
+import math
+import time
+from pathlib import Path
+
+import numpy as np
+
+from . import config
+from .engine import DemSystem, Domain, FluidParams
+from .fluid_forces import settling_velocity
+from .forcing import FluidSource
+from .kernels import KAPPA
+from .similarity import effective_parameters
+from .synthetic import log_law_field
+
+D = 0.004
+BIN_EDGES_D = (2, 3, 4, 6, 8, 11, 15, 20)
+
+
+def rouse_cloud(work, u_star, nu, gravity, duration, n=400, width=2.0, seed=1, diameter=D):
+    """Run the cloud; returns (centre heights of every snapshot after duration/4, P, info)."""
+    work = Path(work)
+    f = log_law_field(work / f"rouse_{u_star}_{seed}.nc", u_star, diameter,
+                      x=(-0.01, width + 0.01), z_top=0.5, dz=0.001, t1=10.0, nt=11)
+    cfg = config.validate({"grain": {"diameter": diameter}, "contact": {"dt": 2e-5},
+                           "bed": {"x0": 0.0, "x1": width, "far_end": "periodic"},
+                           "fluid": {"source": "series"}})
+    src = FluidSource(f, cfg, 0.0, width, diameter)
+    ws = settling_velocity(diameter, 2650.0, nu=nu, g=gravity)
+    P = ws / (KAPPA * u_star)
+    rng = np.random.default_rng(seed)
+    lo, hi = 0.5 * diameter, 25 * diameter             # inverse CDF of c ∝ z^(−P) on [lo, hi]
+    q = rng.uniform(size=n)
+    z = (lo ** (1 - P) + q * (hi ** (1 - P) - lo ** (1 - P))) ** (1 / (1 - P))
+    x = (np.arange(n) + 0.5) * width / n
+    fl = FluidParams(on=True, submerged=True, nu=nu, exposure="none", lift_model="none",
+                     dispersion="langevin")
+    s = DemSystem(x, z, diameter, np.zeros(n, np.int8), 2650.0, config.contact_parameters(cfg),
+                  Domain(0.0, width, 0.0, periodic=True, skin=0.4 * diameter), 2e-5,
+                  gravity=gravity, fluid=fl)
+    s.rebuild()
+    frames = src.bracket(0.0)                         # steady field: one pair of frames
+    heights = []
+    while s.time < duration:
+        s.advance(2500, frames)
+        if s.time > duration / 4:
+            heights.append(s.z.copy())
+    src.close()
+    # Stokes response time with added mass, and T_L at 5 D (kernels.dispersion_update)
+    tau_p = (2650.0 + 500.0) * diameter ** 2 / (18.0 * 1000.0 * nu)
+    t_l5 = KAPPA * 5 * diameter / (1.27 ** 2 * u_star)
+    info = dict(w_s=ws, P=P, particle_reynolds=ws * diameter / nu, tau_p_stokes=tau_p,
+                T_L_at_5D=t_l5, stokes_at_5D=tau_p / t_l5)
+    return np.concatenate(heights), P, info
+
+
+def profile(heights, diameter=D):
+    """(bin centres [m], concentration per unit height [1/m, summed over snapshots], counts)."""
+    edges = diameter * np.asarray(BIN_EDGES_D, float)
+    cnt, _ = np.histogram(heights, edges)
+    return np.sqrt(edges[1:] * edges[:-1]), cnt / np.diff(edges), cnt
+
+
+def profile_exponent(heights, diameter=D):
+    """−d ln c / d ln z of the height histogram between 2 D and 20 D (log-spaced bins)."""
+    zc, c, cnt = profile(heights, diameter)
+    if np.any(cnt <= 50):
+        raise ValueError(f"too few grains per height bin for a profile: {cnt.tolist()}")
+    return float(-np.polyfit(np.log(zc), np.log(c), 1)[0])
+
+
+def main(out, duration=90.0, seeds=(1, 2)):
+    out = Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    work = out.parent / (out.stem + "_work")
+    work.mkdir(exist_ok=True)
+    u_star = 0.0197
+    eff = effective_parameters("gravity_viscosity", D, 1.2e-4)
+    regimes = {"tracer": (1e-3, 9.81), "representative_grain": (eff.nu, eff.gravity)}
+    rows, curves = [], {}
+    t0 = time.time()
+    for name, (nu, g) in regimes.items():
+        for seed in seeds:
+            h, P, info = rouse_cloud(work, u_star, nu, g, duration, seed=seed)
+            e = profile_exponent(h)
+            zc, c, _ = profile(h)
+            curves[(name, seed)] = (zc, c, P)
+            rows.append(dict(regime=name, seed=seed, nu=nu, gravity=g, u_star=u_star,
+                             exponent=e, exponent_over_P=e / P, **info))
+    res = dict(description=__doc__.strip().splitlines()[0], duration=duration,
+               averaged_after=duration / 4, grains=400, bins_D=list(BIN_EDGES_D), rows=rows,
+               wall_seconds=time.time() - t0)
+    out.write_text(json.dumps(res, indent=1))
+    _figure(curves, out.with_suffix(".png"))
+    return res
+
+
+def _figure(curves, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(4.5, 3.6), dpi=110)
+    for k, ((name, seed), (zc, c, P)) in enumerate(sorted(curves.items())):
+        col = "C0" if name == "tracer" else "C3"
+        ref = c[0] * (zc / zc[0]) ** (-P)
+        ax.loglog(c / c[0], zc / D, "o" if seed == 1 else "s", color=col, mfc="none",
+                  label=f"{name}, seed {seed}")
+        if seed == 1:
+            ax.loglog(ref / c[0], zc / D, "-", color=col, lw=1, label=f"Rouse, P = {P:.2f}")
+    ax.set_xlabel("c / c(2.4 D)")
+    ax.set_ylabel("height of the grain centre [D]")
+    ax.legend(fontsize=7)
+    ax.set_title("Random walk in a log layer, u* = 0.0197 m/s", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
