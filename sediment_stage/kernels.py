@@ -198,27 +198,34 @@ def hashed_normal(seed, i, step):
 
 
 @njit(**JIT_INLINE)
-def dispersion_update(zeta, speed, z_above, z0, c_sigma, dt_f, xi):
+def dispersion_update(zeta, speed, dspeed_dz, z_above, z0, c_sigma, dt_f, xi):
     """Turbulent dispersion, ``fluid.turbulent_dispersion.model: langevin`` (the one place).
 
-    The vertical fluid velocity a grain sees is w + w', w' = σ_w ζ, with ζ a unit
-    Ornstein–Uhlenbeck process along the grain's path (continuous random walk; Thomson 1987 with a
-    height-independent σ_w, which is well mixed for tracers):
+    The vertical fluid velocity a grain sees is w + w', w' = σ_w(z) ζ, with ζ a Langevin process
+    along the grain's path (continuous random walk; Thomson 1987, the well-mixed 1-D Gaussian
+    model written for the normalised velocity ζ = w'/σ_w):
       u* = κ |U| / ln(1 + z/z0)      the rough-wall log law read at the sample point (z above the
                                      local bed, |U| the sampled speed; z0 = k_s/30);
       σ_w = c_σ u*                   (c_σ = 1.27 near the bed, Nezu & Nakagawa 1993);
       T_L = κ u* z / σ_w²            so that σ_w² T_L = κ u* z, the log layer's eddy viscosity;
-      ζ ← ζ e^(−Δt/T_L) + √(1 − e^(−2Δt/T_L)) ξ,  ξ ~ N(0, 1), Δt the fluid-update interval.
-    A tracer released in a log layer then spreads with diffusivity κ u* z, and settling grains
-    reach the Rouse profile c ∝ z^(−w_s/(κ u*)) (tests/test_dem_fluid.py). Returns (ζ, σ_w).
+      dζ = (−ζ/T_L + ∂σ_w/∂z) dt + √(2/T_L) dW, taken exactly over the fluid-update interval Δt:
+      ζ ← ζ f + (1 − f) T_L ∂σ_w/∂z + √(1 − f²) ξ,  f = e^(−Δt/T_L),  ξ ~ N(0, 1).
+    The drift ∂σ_w/∂z is Thomson's well-mixed term ½ ∂σ_w²/∂z (1 + w'²/σ_w²) once the part that
+    the change of σ_w along the path already gives is taken out; without it tracers pile up where
+    σ_w is small (above the bed in a field without a log layer, as the SPH flume's near the bed).
+    ∂|U|/∂z is the caller's (from ∂u/∂z of the field). In a log layer σ_w is uniform and the
+    drift vanishes: settling tracers keep the Rouse profile (tests/test_dem_dispersion.py).
+    Returns (ζ, σ_w).
     """
     if speed <= 0.0 or z_above <= 0.0:
         return zeta, 0.0
-    u_star = KAPPA * speed / math.log(1.0 + z_above / z0)
+    lam = math.log(1.0 + z_above / z0)
+    u_star = KAPPA * speed / lam
     sigma = c_sigma * u_star
+    dsigma_dz = c_sigma * KAPPA * (dspeed_dz / lam - speed / (lam * lam * (z0 + z_above)))
     t_l = KAPPA * z_above / (c_sigma * c_sigma * u_star)
     f = math.exp(-dt_f / t_l)
-    zeta = f * zeta + math.sqrt(max(1.0 - f * f, 0.0)) * xi
+    zeta = f * zeta + (1.0 - f) * t_l * dsigma_dz + math.sqrt(max(1.0 - f * f, 0.0)) * xi
     return zeta, sigma
 
 
@@ -282,8 +289,11 @@ def fluid_force(xi, zi, vxi, vzi, ri, u0, w0, u1, w1, a, xg0, dxg, zg0, dzg, rho
     wr = s * w - vzi
     if disp_on != 0 and hind > 1e-6:
         z_above = max(zq - z_ref, 0.5 * d)
-        zeta, sigma_w = dispersion_update(zeta, vscale * math.sqrt(u * u + w * w), z_above,
-                                          z0_disp, c_sigma, dt_f, xi_n)
+        spd = math.sqrt(u * u + w * w)
+        # ∂|U|/∂z from ∂u/∂z (the field gives no ∂w/∂z; near the bed w ≪ u)
+        dspd = u * dudz / spd if spd > 0.0 else 0.0
+        zeta, sigma_w = dispersion_update(zeta, vscale * spd, vscale * dspd, z_above, z0_disp,
+                                          c_sigma, dt_f, xi_n)
         wr += hind * sigma_w * zeta
     speed = math.sqrt(ur * ur + wr * wr)
     cdu = drag_coefficient_factor(speed, d, nu, drag_law)

@@ -37,11 +37,34 @@ D = 0.004
 BIN_EDGES_D = (2, 3, 4, 6, 8, 11, 15, 20)
 
 
-def rouse_cloud(work, u_star, nu, gravity, duration, n=400, width=2.0, seed=1, diameter=D):
-    """Run the cloud; returns (centre heights of every snapshot after duration/4, P, info)."""
+def uniform_flow_profile(z, U, w_s, diameter=D, roughness=2.5, c_sigma=1.27):
+    """Steady profile of settling tracers under the random walk in a *uniform* flow U (no log
+    layer): zero net flux, w_s c + K dc/dz = 0, with the walk's diffusivity
+    K(z) = σ_w² T_L = κ u*(z) z and u*(z) = κ U/ln(1 + z/z0) (kernels.dispersion_update, z the
+    centre height, at least D/2): c(z)/c(z[0]) = exp(−∫ w_s/K dz). σ_w falls with height here, so
+    only the well-mixed drift keeps the walk on this profile."""
+    z0 = roughness * diameter / 30.0
+    zz = np.linspace(0.5 * diameter, float(np.max(z)), 20001)
+    k = KAPPA * (KAPPA * U / np.log1p(zz / z0)) * zz
+    integ = np.concatenate([[0.0], np.cumsum(0.5 * (1 / k[1:] + 1 / k[:-1]) * np.diff(zz))])
+    c = np.exp(-w_s * integ)
+    return np.interp(z, zz, c) / np.interp(z[0], zz, c)
+
+
+def rouse_cloud(work, u_star, nu, gravity, duration, n=400, width=2.0, seed=1, diameter=D,
+                uniform_U=None):
+    """Run the cloud; returns (centre heights of every snapshot after duration/4, P, info).
+
+    ``uniform_U``: a uniform flow of that speed instead of the log law (u_star then unused but
+    for P), the grains starting on :func:`uniform_flow_profile`."""
+    from .synthetic import uniform_field
     work = Path(work)
-    f = log_law_field(work / f"rouse_{u_star}_{seed}.nc", u_star, diameter,
-                      x=(-0.01, width + 0.01), z_top=0.5, dz=0.001, t1=10.0, nt=11)
+    if uniform_U is None:
+        f = log_law_field(work / f"rouse_{u_star}_{seed}.nc", u_star, diameter,
+                          x=(-0.01, width + 0.01), z_top=0.5, dz=2.5e-4, t1=10.0, nt=11)
+    else:
+        f = uniform_field(work / f"uniform_{uniform_U}_{seed}.nc", U=uniform_U,
+                          x=(-0.01, width + 0.01), z=(-0.01, 0.5), n=(3, 52), t1=10.0)
     cfg = config.validate({"grain": {"diameter": diameter}, "contact": {"dt": 2e-5},
                            "bed": {"x0": 0.0, "x1": width, "far_end": "periodic"},
                            "fluid": {"source": "series"}})
@@ -49,12 +72,17 @@ def rouse_cloud(work, u_star, nu, gravity, duration, n=400, width=2.0, seed=1, d
     ws = settling_velocity(diameter, 2650.0, nu=nu, g=gravity)
     P = ws / (KAPPA * u_star)
     rng = np.random.default_rng(seed)
-    lo, hi = 0.5 * diameter, 25 * diameter             # inverse CDF of c ∝ z^(−P) on [lo, hi]
+    lo, hi = 0.5 * diameter, 25 * diameter
     q = rng.uniform(size=n)
-    z = (lo ** (1 - P) + q * (hi ** (1 - P) - lo ** (1 - P))) ** (1 / (1 - P))
+    if uniform_U is None:                              # inverse CDF of c ∝ z^(−P) on [lo, hi]
+        z = (lo ** (1 - P) + q * (hi ** (1 - P) - lo ** (1 - P))) ** (1 / (1 - P))
+    else:
+        zz = np.linspace(lo, hi, 4001)
+        cdf = np.cumsum(uniform_flow_profile(zz, uniform_U, ws, diameter))
+        z = np.interp(q, (cdf - cdf[0]) / (cdf[-1] - cdf[0]), zz)
     x = (np.arange(n) + 0.5) * width / n
     fl = FluidParams(on=True, submerged=True, nu=nu, exposure="none", lift_model="none",
-                     dispersion="langevin")
+                     dispersion="langevin", dispersion_seed=seed)
     s = DemSystem(x, z, diameter, np.zeros(n, np.int8), 2650.0, config.contact_parameters(cfg),
                   Domain(0.0, width, 0.0, periodic=True, skin=0.4 * diameter), 2e-5,
                   gravity=gravity, fluid=fl)

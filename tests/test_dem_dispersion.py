@@ -39,13 +39,15 @@ def test_langevin_process_has_sigma_w_and_the_lagrangian_time_scale():
     T_L = κ z/(c_σ² u*), and σ_w = c_σ u*, u* = κ|U|/ln(1 + z/z0) (the log law read back)."""
     u_star, z, z0, c_sigma = 0.02, 0.01, 2.5 * D / 30.0, 1.27
     speed = u_star / KAPPA * math.log(1.0 + z / z0)
+    dspeed = u_star / (KAPPA * (z0 + z))              # the log law's shear: σ_w uniform, no drift
     t_l = KAPPA * z / (c_sigma ** 2 * u_star)
     dt = t_l / 50.0
     n = 400_000
     zeta = np.empty(n)
     zt = 0.0
     for k in range(n):
-        zt, sigma = dispersion_update(zt, speed, z, z0, c_sigma, dt, hashed_normal(1, 0, k))
+        zt, sigma = dispersion_update(zt, speed, dspeed, z, z0, c_sigma, dt,
+                                      hashed_normal(1, 0, k))
         zeta[k] = zt
     assert sigma == pytest.approx(c_sigma * u_star, rel=1e-12)
     assert zeta.var() == pytest.approx(1.0, abs=0.05)   # 8,000 T_L of record
@@ -53,7 +55,7 @@ def test_langevin_process_has_sigma_w_and_the_lagrangian_time_scale():
         r = np.mean(zeta[lag:] * zeta[:-lag]) / zeta.var()
         assert r == pytest.approx(math.exp(-lag * dt / t_l), abs=0.03), lag
     # no flow, no fluctuation (and ζ is left as it was)
-    assert dispersion_update(0.7, 0.0, z, z0, c_sigma, dt, 1.0) == (0.7, 0.0)
+    assert dispersion_update(0.7, 0.0, 0.0, z, z0, c_sigma, dt, 1.0) == (0.7, 0.0)
 
 
 def test_settling_tracers_keep_the_rouse_profile(tmp_path):
