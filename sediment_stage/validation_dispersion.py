@@ -6,7 +6,7 @@ over a wall in a steady rough-wall log law u(z) = (u*/κ) ln(1 + z/z0), with the
 ``fluid.turbulent_dispersion.model: langevin`` (kernels.dispersion_update). Its diffusivity is
 σ_w² T_L = κ u* z, so settling tracers keep c ∝ z^(−P), P = w_s/(κ u*): the grains start on that
 profile (0.5 D to 25 D) and the exponent of the time-averaged profile between 2 D and 20 D is
-compared with P. Two regimes, each on two seeds, u* = 0.0197 m/s (the paper's Table 1):
+compared with P. Three regimes, each on two seeds, u* = 0.0197 m/s (the paper's Table 1):
 
 * ``tracer``: ν = 1e-3 m²/s, real g: w_s = 0.0144 m/s, P = 1.78, Stokes number τ_p/T_L = 0.011
   at 5 D: the limit the Rouse profile is for (the test in tests/test_dem_dispersion.py);
@@ -14,7 +14,9 @@ compared with P. Two regimes, each on two seeds, u* = 0.0197 m/s (the paper's Ta
   0.12 mm lab sand (g' = g D_l/D_m, ν' = ν D_m/D_l): w_s = the lab's 0.0126 m/s, P = 1.56, and
   τ_p/T_L = 0.33 at 5 D (the lab sand's own value at the same height in grains: the scaling keeps
   it). Grains that do not follow the fluid's fluctuations diffuse less near the bed, where T_L is
-  short, so the profile is expected steeper than Rouse's; this measures by how much.
+  short, so the profile is expected steeper than Rouse's; this measures by how much;
+* ``tracer_uniform_flow``: the tracers in a uniform U = 0.15 m/s, where σ_w falls with height and
+  the well-mixed drift matters; the reference is :func:`uniform_flow_profile`.
 """
 from __future__ import annotations
 
@@ -124,17 +126,26 @@ def main(out, duration=90.0, seeds=(1, 2)):
     work.mkdir(exist_ok=True)
     u_star = 0.0197
     eff = effective_parameters("gravity_viscosity", D, 1.2e-4)
-    regimes = {"tracer": (1e-3, 9.81), "representative_grain": (eff.nu, eff.gravity)}
+    regimes = {"tracer": (1e-3, 9.81, None),
+               "representative_grain": (eff.nu, eff.gravity, None),
+               "tracer_uniform_flow": (1e-3, 9.81, 0.15)}
     rows, curves = [], {}
     t0 = time.time()
-    for name, (nu, g) in regimes.items():
+    for name, (nu, g, U) in regimes.items():
         for seed in seeds:
-            h, P, info = rouse_cloud(work, u_star, nu, g, duration, seed=seed)
+            h, P, info = rouse_cloud(work, u_star, nu, g, duration, seed=seed, uniform_U=U)
             e = profile_exponent(h)
             zc, c, _ = profile(h)
-            curves[(name, seed)] = (zc, c, P)
+            if U is None:              # the Rouse profile
+                ref_e = P
+                ref_c = c[0] * (zc / zc[0]) ** (-P)
+            else:                      # the walk's own zero-flux profile in a uniform flow
+                ref_c = c[0] * uniform_flow_profile(zc, U, info["w_s"])
+                ref_e = float(-np.polyfit(np.log(zc), np.log(ref_c), 1)[0])
+            curves[(name, seed)] = (zc, c, ref_c, ref_e)
             rows.append(dict(regime=name, seed=seed, nu=nu, gravity=g, u_star=u_star,
-                             exponent=e, exponent_over_P=e / P, **info))
+                             uniform_U=U, exponent=e, expected_exponent=ref_e,
+                             exponent_over_expected=e / ref_e, **info))
     res = dict(description=__doc__.strip().splitlines()[0], duration=duration,
                averaged_after=duration / 4, grains=400, bins_D=list(BIN_EDGES_D), rows=rows,
                wall_seconds=time.time() - t0)
@@ -147,18 +158,20 @@ def _figure(curves, path):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    fig, ax = plt.subplots(figsize=(4.5, 3.6), dpi=110)
-    for k, ((name, seed), (zc, c, P)) in enumerate(sorted(curves.items())):
-        col = "C0" if name == "tracer" else "C3"
-        ref = c[0] * (zc / zc[0]) ** (-P)
+    fig, ax = plt.subplots(figsize=(4.8, 3.8), dpi=110)
+    colours = {"tracer": "C0", "representative_grain": "C3", "tracer_uniform_flow": "C2"}
+    for (name, seed), (zc, c, ref_c, ref_e) in sorted(curves.items()):
+        col = colours[name]
         ax.loglog(c / c[0], zc / D, "o" if seed == 1 else "s", color=col, mfc="none",
                   label=f"{name}, seed {seed}")
         if seed == 1:
-            ax.loglog(ref / c[0], zc / D, "-", color=col, lw=1, label=f"Rouse, P = {P:.2f}")
+            ax.loglog(ref_c / c[0], zc / D, "-", color=col, lw=1,
+                      label=("Rouse" if "uniform" not in name else "zero-flux profile")
+                      + f", exponent {ref_e:.2f}")
     ax.set_xlabel("c / c(2.4 D)")
     ax.set_ylabel("height of the grain centre [D]")
-    ax.legend(fontsize=7)
-    ax.set_title("Random walk in a log layer, u* = 0.0197 m/s", fontsize=9)
+    ax.legend(fontsize=6)
+    ax.set_title("Random walk over a wall, u* = 0.0197 m/s (log law) or U = 0.15 m/s", fontsize=8)
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)

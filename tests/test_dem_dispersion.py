@@ -12,7 +12,8 @@ from sediment_stage.engine import FluidParams
 from sediment_stage.forcing import FluidSource
 from sediment_stage.kernels import KAPPA, dispersion_update, hashed_normal
 from sediment_stage.synthetic import uniform_field
-from sediment_stage.validation_dispersion import profile_exponent, rouse_cloud
+from sediment_stage.validation_dispersion import (profile, profile_exponent, rouse_cloud,
+                                                  uniform_flow_profile)
 
 D = 0.004
 
@@ -62,13 +63,35 @@ def test_settling_tracers_keep_the_rouse_profile(tmp_path):
     """Rouse (1937): in a log layer, eddy diffusivity K = κ u* z, grains settling at w_s have the
     steady profile c ∝ z^(−P), P = w_s/(κ u*). The random walk's diffusivity is σ_w² T_L = κ u* z
     by construction; here it is checked end to end through the engine (drag, settling, the wall;
-    sediment_stage/validation_dispersion.py, which also runs the flume's grain) with grains light enough to follow the fluid (Stokes number τ_p/T_L = 0.011 at 5 D; a viscous
-    fluid ν = 1e-3 m²/s, w_s = 0.0144 m/s, P = 1.78 at u* = 0.0197 m/s, the paper's Table 1 u*).
-    Measured (40 s, 400 grains): exponent 1.84 and 1.92 on two seeds (+3.7 %, +7.7 % of P);
-    90 s from a uniform start gave 1.86 (+4.5 %). Tolerance ±15 %."""
-    heights, P, info = rouse_cloud(tmp_path, 0.0197, 1e-3, 9.81, 40.0)
-    assert P == pytest.approx(1.78, abs=0.01) and info["stokes_at_5D"] < 0.02
-    assert profile_exponent(heights) == pytest.approx(P, rel=0.15)
+    sediment_stage/validation_dispersion.py, which also runs the flume's grain) with grains light
+    enough to follow the fluid (Stokes number τ_p/T_L = 0.011 at 5 D; a viscous fluid
+    ν = 1e-3 m²/s, w_s = 0.0144 m/s, P = 1.78 at u* = 0.0197 m/s, the paper's Table 1 u*).
+    Measured (40 s, 400 grains, from the Rouse profile): exponent +6.0 % and +10.8 % of P on noise
+    seeds 1 and 2 (+5.2 % on seed 3): a little steeper than the diffusion limit, since a grain
+    settles 0.9 D in one T_L at 5 D. Tolerance on the mean of two seeds ±15 %."""
+    e = []
+    for seed in (1, 2):
+        heights, P, info = rouse_cloud(tmp_path, 0.0197, 1e-3, 9.81, 40.0, seed=seed)
+        assert P == pytest.approx(1.78, abs=0.01) and info["stokes_at_5D"] < 0.02
+        e.append(profile_exponent(heights))
+    assert np.mean(e) == pytest.approx(P, rel=0.15), e
+
+
+def test_tracers_in_a_uniform_flow_follow_the_well_mixed_profile(tmp_path):
+    """Where the flow has no log layer (a uniform U, as the SPH flume's near the bed), σ_w = c_σ u*
+    falls with height, and only Thomson's well-mixed drift (kernels.dispersion_update) keeps
+    settling tracers on the zero-flux profile of the walk's own diffusivity K = κ u*(z) z:
+    c ∝ exp(−∫ w_s/K dz) (validation_dispersion.uniform_flow_profile). U = 0.15 m/s
+    (u* 0.019 m/s at 2 D, 0.011 at 20 D). Measured (40 s): the fitted exponent between 2 and
+    20 D is −0.7 % of the profile's (2.49) on seed 1 (+1.2, +12.0 % on seeds 2 and 3; without
+    the drift −5.9 %). Tolerance ±15 %."""
+    zc_fit = lambda zc, y: -np.polyfit(np.log(zc), np.log(y), 1)[0]
+    heights, _, info = rouse_cloud(tmp_path, 0.0197, 1e-3, 9.81, 40.0, uniform_U=0.15, seed=1)
+    zc, c, cnt = profile(heights)
+    assert np.all(cnt > 50), cnt
+    ref = uniform_flow_profile(zc, 0.15, info["w_s"])
+    assert zc_fit(zc, ref) == pytest.approx(2.49, abs=0.01)
+    assert zc_fit(zc, c) == pytest.approx(zc_fit(zc, ref), rel=0.15)
 
 
 def test_dispersion_off_is_the_stored_field_and_bad_model_is_refused(tmp_path):
