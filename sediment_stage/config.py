@@ -100,8 +100,9 @@ SCHEMA = {
                 "properties": {
                     "model": {"enum": ["none", "langevin"], "default": "none",
                               "description": "none: the stored field only; langevin: "
-                                             "w' = sigma_w zeta, zeta a unit Ornstein-Uhlenbeck "
-                                             "process with T_L = kappa u* z / sigma_w^2"},
+                                             "w' = sigma_w zeta, zeta a unit Langevin process "
+                                             "with T_L = kappa u* z / sigma_w^2 and the "
+                                             "well-mixed drift d sigma_w / dz"},
                     "sigma_w_over_ustar": {**POS, "default": 1.27,
                                            "description": "sigma_w / u* (Nezu & Nakagawa 1993, "
                                                           "near the bed)"},

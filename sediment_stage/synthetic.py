@@ -12,7 +12,7 @@ import numpy as np
 
 from field_contract import FieldWriter
 
-KAPPA = 0.41
+from .kernels import KAPPA       # one von Kármán constant for the fields and the DEM's walk
 
 
 def _attrs(case, T, H, h, source="analytic"):

@@ -98,7 +98,7 @@ def rouse_cloud(work, u_star, nu, gravity, duration, n=400, width=2.0, seed=1, d
     src.close()
     # Stokes response time with added mass, and T_L at 5 D (kernels.dispersion_update)
     tau_p = (2650.0 + 500.0) * diameter ** 2 / (18.0 * 1000.0 * nu)
-    t_l5 = KAPPA * 5 * diameter / (1.27 ** 2 * u_star)
+    t_l5 = KAPPA * 5 * diameter / (fl.dispersion_sigma_w ** 2 * u_star)
     info = dict(w_s=ws, P=P, particle_reynolds=ws * diameter / nu, tau_p_stokes=tau_p,
                 T_L_at_5D=t_l5, stokes_at_5D=tau_p / t_l5)
     return np.concatenate(heights), P, info
@@ -111,12 +111,17 @@ def profile(heights, diameter=D):
     return np.sqrt(edges[1:] * edges[:-1]), cnt / np.diff(edges), cnt
 
 
+def log_slope(zc, c):
+    """−d ln c / d ln z, least squares over the bins."""
+    return float(-np.polyfit(np.log(zc), np.log(c), 1)[0])
+
+
 def profile_exponent(heights, diameter=D):
     """−d ln c / d ln z of the height histogram between 2 D and 20 D (log-spaced bins)."""
     zc, c, cnt = profile(heights, diameter)
     if np.any(cnt <= 50):
         raise ValueError(f"too few grains per height bin for a profile: {cnt.tolist()}")
-    return float(-np.polyfit(np.log(zc), np.log(c), 1)[0])
+    return log_slope(zc, c)
 
 
 def main(out, duration=90.0, seeds=(1, 2)):
@@ -141,7 +146,7 @@ def main(out, duration=90.0, seeds=(1, 2)):
                 ref_c = c[0] * (zc / zc[0]) ** (-P)
             else:                      # the walk's own zero-flux profile in a uniform flow
                 ref_c = c[0] * uniform_flow_profile(zc, U, info["w_s"])
-                ref_e = float(-np.polyfit(np.log(zc), np.log(ref_c), 1)[0])
+                ref_e = log_slope(zc, ref_c)
             curves[(name, seed)] = (zc, c, ref_c, ref_e)
             rows.append(dict(regime=name, seed=seed, nu=nu, gravity=g, u_star=u_star,
                              uniform_U=U, exponent=e, expected_exponent=ref_e,

@@ -12,8 +12,8 @@ from sediment_stage.engine import FluidParams
 from sediment_stage.forcing import FluidSource
 from sediment_stage.kernels import KAPPA, dispersion_update, hashed_normal
 from sediment_stage.synthetic import uniform_field
-from sediment_stage.validation_dispersion import (profile, profile_exponent, rouse_cloud,
-                                                  uniform_flow_profile)
+from sediment_stage.validation_dispersion import (log_slope, profile, profile_exponent,
+                                                  rouse_cloud, uniform_flow_profile)
 
 D = 0.004
 
@@ -85,13 +85,12 @@ def test_tracers_in_a_uniform_flow_follow_the_well_mixed_profile(tmp_path):
     (u* 0.019 m/s at 2 D, 0.011 at 20 D). Measured (40 s): the fitted exponent between 2 and
     20 D is −0.7 % of the profile's (2.49) on seed 1 (+1.2, +12.0 % on seeds 2 and 3; without
     the drift −5.9 %). Tolerance ±15 %."""
-    zc_fit = lambda zc, y: -np.polyfit(np.log(zc), np.log(y), 1)[0]
     heights, _, info = rouse_cloud(tmp_path, 0.0197, 1e-3, 9.81, 40.0, uniform_U=0.15, seed=1)
     zc, c, cnt = profile(heights)
     assert np.all(cnt > 50), cnt
     ref = uniform_flow_profile(zc, 0.15, info["w_s"])
-    assert zc_fit(zc, ref) == pytest.approx(2.49, abs=0.01)
-    assert zc_fit(zc, c) == pytest.approx(zc_fit(zc, ref), rel=0.15)
+    assert log_slope(zc, ref) == pytest.approx(2.49, abs=0.01)
+    assert log_slope(zc, c) == pytest.approx(log_slope(zc, ref), rel=0.15)
 
 
 def test_dispersion_off_is_the_stored_field_and_bad_model_is_refused(tmp_path):
