@@ -198,14 +198,16 @@ def hashed_normal(seed, i, step):
 
 
 @njit(**JIT_INLINE)
-def dispersion_update(zeta, speed, dspeed_dz, z_above, z0, c_sigma, dt_f, xi):
+def dispersion_update(zeta, speed, dspeed_dz, z_above, z_min, z0, c_sigma, dt_f, xi):
     """Turbulent dispersion, ``fluid.turbulent_dispersion.model: langevin`` (the one place).
 
     The vertical fluid velocity a grain sees is w + w', w' = σ_w(z) ζ, with ζ a Langevin process
     along the grain's path (continuous random walk; Thomson 1987, the well-mixed 1-D Gaussian
     model written for the normalised velocity ζ = w'/σ_w):
       u* = κ |U| / ln(1 + z/z0)      the rough-wall log law read at the sample point (z above the
-                                     local bed, |U| the sampled speed; z0 = k_s/30);
+                                     local bed, |U| the sampled speed; z0 = k_s/30), z = max(z_above,
+                                     z_min): a sample point nearer the bed than z_min (D/2, a partly
+                                     buried grain) is read at z_min;
       σ_w = c_σ u*                   (c_σ = 1.27 near the bed, Nezu & Nakagawa 1993);
       T_L = κ u* z / σ_w²            so that σ_w² T_L = κ u* z, the log layer's eddy viscosity;
       dζ = (−ζ/T_L + ∂σ_w/∂z) dt + √(2/T_L) dW, taken exactly over the fluid-update interval Δt:
@@ -215,15 +217,21 @@ def dispersion_update(zeta, speed, dspeed_dz, z_above, z0, c_sigma, dt_f, xi):
     σ_w is small (above the bed in a field without a log layer, as the SPH flume's near the bed).
     ∂|U|/∂z is the caller's (from ∂u/∂z of the field). In a log layer σ_w is uniform and the
     drift vanishes: settling tracers keep the Rouse profile (tests/test_dem_dispersion.py).
+    The drift is the z-derivative of the σ_w(z) used here, clamp included: below z_min the log
+    term is held at z_min, so only ∂|U|/∂z is left (taking the log law's ∂/∂z there too would pull
+    a partly buried grain's ζ down by up to 0.14 σ_w; the finite-difference test checks both sides).
     Returns (ζ, σ_w).
     """
-    if speed <= 0.0 or z_above <= 0.0:
+    z = max(z_above, z_min)
+    if speed <= 0.0 or z <= 0.0:
         return zeta, 0.0
-    lam = math.log(1.0 + z_above / z0)
+    lam = math.log(1.0 + z / z0)
     u_star = KAPPA * speed / lam
     sigma = c_sigma * u_star
-    dsigma_dz = c_sigma * KAPPA * (dspeed_dz / lam - speed / (lam * lam * (z0 + z_above)))
-    t_l = KAPPA * z_above / (c_sigma * c_sigma * u_star)
+    dsigma_dz = c_sigma * KAPPA * dspeed_dz / lam
+    if z_above > z_min:                      # the log law's own height dependence
+        dsigma_dz -= c_sigma * KAPPA * speed / (lam * lam * (z0 + z))
+    t_l = KAPPA * z / (c_sigma * c_sigma * u_star)
     f = math.exp(-dt_f / t_l)
     zeta = f * zeta + (1.0 - f) * t_l * dsigma_dz + math.sqrt(max(1.0 - f * f, 0.0)) * xi
     return zeta, sigma
@@ -288,12 +296,11 @@ def fluid_force(xi, zi, vxi, vzi, ri, u0, w0, u1, w1, a, xg0, dxg, zg0, dzg, rho
     ur = s * u - vxi
     wr = s * w - vzi
     if disp_on != 0 and hind > 1e-6:
-        z_above = max(zq - z_ref, 0.5 * d)
         spd = math.sqrt(u * u + w * w)
         # ∂|U|/∂z from ∂u/∂z (the field gives no ∂w/∂z; near the bed w ≪ u)
         dspd = u * dudz / spd if spd > 0.0 else 0.0
-        zeta, sigma_w = dispersion_update(zeta, vscale * spd, vscale * dspd, z_above, z0_disp,
-                                          c_sigma, dt_f, xi_n)
+        zeta, sigma_w = dispersion_update(zeta, vscale * spd, vscale * dspd, zq - z_ref, 0.5 * d,
+                                          z0_disp, c_sigma, dt_f, xi_n)
         wr += hind * sigma_w * zeta
     speed = math.sqrt(ur * ur + wr * wr)
     cdu = drag_coefficient_factor(speed, d, nu, drag_law)

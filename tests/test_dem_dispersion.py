@@ -47,7 +47,7 @@ def test_langevin_process_has_sigma_w_and_the_lagrangian_time_scale():
     zeta = np.empty(n)
     zt = 0.0
     for k in range(n):
-        zt, sigma = dispersion_update(zt, speed, dspeed, z, z0, c_sigma, dt,
+        zt, sigma = dispersion_update(zt, speed, dspeed, z, 0.5 * D, z0, c_sigma, dt,
                                       hashed_normal(1, 0, k))
         zeta[k] = zt
     assert sigma == pytest.approx(c_sigma * u_star, rel=1e-12)
@@ -56,7 +56,39 @@ def test_langevin_process_has_sigma_w_and_the_lagrangian_time_scale():
         r = np.mean(zeta[lag:] * zeta[:-lag]) / zeta.var()
         assert r == pytest.approx(math.exp(-lag * dt / t_l), abs=0.03), lag
     # no flow, no fluctuation (and ζ is left as it was)
-    assert dispersion_update(0.7, 0.0, 0.0, z, z0, c_sigma, dt, 1.0) == (0.7, 0.0)
+    assert dispersion_update(0.7, 0.0, 0.0, z, 0.5 * D, z0, c_sigma, dt, 1.0) == (0.7, 0.0)
+
+
+def _drift(speed, dspeed, z, z_min, z0, c_sigma):
+    """Thomson's drift term as dispersion_update applies it, read back from one update with ζ = 0
+    and ξ = 0: ζ' = (1 − f) T_L ∂σ_w/∂z, with T_L = κ z_eff/(c_σ σ_w) from the σ_w it returns."""
+    dt = 1e-9
+    zeta, sigma = dispersion_update(0.0, speed, dspeed, z, z_min, z0, c_sigma, dt, 0.0)
+    t_l = KAPPA * max(z, z_min) / (c_sigma * sigma)
+    return zeta / ((1.0 - math.exp(-dt / t_l)) * t_l), sigma
+
+
+@pytest.mark.parametrize("profile_kind", ["uniform", "sheared"])
+def test_drift_is_the_height_derivative_of_sigma_w_on_both_sides_of_the_clamp(profile_kind):
+    """Well-mixed condition (Thomson 1987): the drift must be ∂σ_w/∂z of the σ_w(z) the walk
+    uses. Below z_min = D/2 (partly buried grains) σ_w is read at z_min, so only the change of
+    |U| with height is left; above it the log law's height dependence adds. Checked against a
+    central finite difference of the returned σ_w (rel. 1e-5, the difference's truncation) at
+    heights on both sides of the clamp, for a uniform U and a sheared one."""
+    z0, c_sigma, z_min = 2.5 * D / 30.0, 1.27, 0.5 * D
+    U0, shear = 0.15, (0.0 if profile_kind == "uniform" else 8.0)   # U(z) = U0 + shear z
+
+    def sig(z):
+        return dispersion_update(0.0, U0 + shear * z, shear, z, z_min, z0, c_sigma, 1.0, 0.0)[1]
+
+    for z in (0.2 * z_min, 0.7 * z_min, 1.5 * z_min, 3.0 * z_min, 10.0 * z_min):
+        h = 1e-4 * z
+        fd = (sig(z + h) - sig(z - h)) / (2.0 * h)
+        drift, sigma = _drift(U0 + shear * z, shear, z, z_min, z0, c_sigma)
+        assert sigma == pytest.approx(sig(z), rel=1e-12)
+        assert drift == pytest.approx(fd, rel=1e-5, abs=1e-9 * sigma / z_min), z
+    # uniform U below the clamp: σ_w does not change with height, so no drift at all
+    assert _drift(U0, 0.0, 0.5 * z_min, z_min, z0, c_sigma)[0] == 0.0
 
 
 def test_settling_tracers_keep_the_rouse_profile(tmp_path):
@@ -66,8 +98,8 @@ def test_settling_tracers_keep_the_rouse_profile(tmp_path):
     sediment_stage/validation_dispersion.py, which also runs the flume's grain) with grains light
     enough to follow the fluid (Stokes number τ_p/T_L = 0.011 at 5 D; a viscous fluid
     ν = 1e-3 m²/s, w_s = 0.0144 m/s, P = 1.78 at u* = 0.0197 m/s, the paper's Table 1 u*).
-    Measured (40 s, 400 grains, from the Rouse profile): exponent +6.0 % and +10.8 % of P on noise
-    seeds 1 and 2 (+5.2 % on seed 3): a little steeper than the diffusion limit, since a grain
+    Measured (40 s, 400 grains, from the Rouse profile): exponent +4.2 % and +7.7 % of P on noise
+    seeds 1 and 2 (+6.1 % on seed 3): a little steeper than the diffusion limit, since a grain
     settles 0.9 D in one T_L at 5 D. Tolerance on the mean of two seeds ±15 %."""
     e = []
     for seed in (1, 2):
@@ -83,8 +115,8 @@ def test_tracers_in_a_uniform_flow_follow_the_well_mixed_profile(tmp_path):
     settling tracers on the zero-flux profile of the walk's own diffusivity K = κ u*(z) z:
     c ∝ exp(−∫ w_s/K dz) (validation_dispersion.uniform_flow_profile). U = 0.15 m/s
     (u* 0.019 m/s at 2 D, 0.011 at 20 D). Measured (40 s): the fitted exponent between 2 and
-    20 D is −0.7 % of the profile's (2.49) on seed 1 (+1.2, +12.0 % on seeds 2 and 3; without
-    the drift −5.9 %). Tolerance ±15 %."""
+    20 D is −0.5 % of the profile's (2.49) on seed 1 (+1.7, +11.5 % on seeds 2 and 3; without
+    the drift −5.9 %, measured before the clamp's drift was made exact). Tolerance ±15 %."""
     heights, _, info = rouse_cloud(tmp_path, 0.0197, 1e-3, 9.81, 40.0, uniform_U=0.15, seed=1)
     zc, c, cnt = profile(heights)
     assert np.all(cnt > 50), cnt
