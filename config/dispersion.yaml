@@ -6,8 +6,12 @@
 # depth of the hole and its dependence on kh. Over the cached fluid and closure of the current setup
 # (docs/results.md § Turbulent dispersion):
 #   snakemake results/analysis/xie1/kn16_disp/metrics.json results/analysis/xie4/kn16_disp/metrics.json \
+#       [results/analysis/xie{1,4}/kn16_disp_seed2/metrics.json] \
 #       --rerun-triggers mtime --profile profiles/default --configfile config/paper.yaml config/kn16.yaml \
 #       config/height_calibration.yaml config/dispersion.yaml --config 'cases=[xie1,xie4]'
 sediment:
   sets:
     kn16_disp: {contact.dt: 1.8e-5, fluid.turbulent_dispersion.model: langevin}
+    # the same with another stream of normal numbers: how much of a difference is the walk's noise
+    kn16_disp_seed2: {contact.dt: 1.8e-5, fluid.turbulent_dispersion.model: langevin,
+                      fluid.turbulent_dispersion.seed: 2}
