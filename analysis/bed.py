@@ -40,6 +40,14 @@ first half wavelength (x ≤ L/2): the hole in front of the wall, whose position
 against [L/8, 3L/8]. On a bed longer than L/2 every node has a hole, and the deepest of the whole
 bed may be the second (measured: 1.0 L bed, Xie 1, 60 T: 0.745 L, 0.4 % deeper than the first).
 
+**Flank slope** — the first hole's two flanks on the final profile (:func:`hole_flanks`): from
+the deepest point of the first hole to the highest z_b on its wall side (x ≥ 0) and on its
+seaward side (up to the first hole's x + 3L/8, past the bar at the antinode, within the bed
+interior), the mean slope over the middle 80 % of the rise from the hole to the crest, and the
+steepest slope of a least-squares line over 10 D along the flank. It tells a hole whose depth is
+set by its flanks reaching repose (the DEM's still heap stands at tan 0.29–0.38,
+tests/test_dem_heap.py) from one whose depth is set by the flow.
+
 **Pattern period λ_b** — two estimates on the final profile minus its mean: (a) the wavelength
 whose least-squares sinusoid explains most variance, scanned over [0.2 L, 1.5 L] (limited by the
 bed length) and refined by a parabola — robust on a bed of only one or two pattern periods, where
@@ -231,6 +239,69 @@ def first_hole(x, erosion, L, x_max=None):
     x <= min(L/2, x_max). A bed longer than L/2 has a hole at every node (L/4 + n L/2), and any
     of them may be the deepest of the whole bed (scour_and_deposition), so X3 uses this one."""
     return scour_and_deposition(x, erosion, 0.5 * L if x_max is None else min(x_max, 0.5 * L))
+
+
+FLANK_FIT_DIAMETERS = 10.0     # length of the line fitted for a flank's steepest slope, in D
+
+
+def first_hole_flanks(x, zb, x_hole, L, x_interior, diameter):
+    """:func:`hole_flanks` of the first hole (module docstring, **Flank slope**): wall side from
+    x = 0, seaward side to min(x_hole + 3L/8, x_interior), the steepest slope over
+    FLANK_FIT_DIAMETERS grains; both sides None when there is no first hole."""
+    if not math.isfinite(x_hole):
+        return {"wall": None, "sea": None}
+    return hole_flanks(x, zb, x_hole, 0.0, min(x_hole + 0.375 * L, x_interior),
+                       FLANK_FIT_DIAMETERS * diameter)
+
+
+def hole_flanks(x, zb, x_hole, x_lo, x_hi, fit_length):
+    """The two flanks of a scour hole on a bed profile z_b(x) (**flank slope**, docs/results.md).
+
+    The wall-side crest is the highest z_b in [x_lo, x_hole], the seaward crest the highest in
+    [x_hole, x_hi]; each flank runs from its crest to the hole's deepest point ``x_hole``. Per flank:
+    ``mean`` = 0.8 × the crest height over the hole / the horizontal distance between the first
+    points, going out from the hole, at 10 % and 90 % of that height (a crest on a plateau has no
+    one x), and ``steepest`` = the largest
+    |dz_b/dx| of a least-squares line over ``fit_length`` (a few grains: the profile's own bin
+    noise is not a slope) slid along the flank. Slopes are tan of the flank angle; the DEM's discs
+    stand at 16–21° (tan 0.29–0.38) in a still heap (tests/test_dem_heap.py), so a flank near that
+    is at repose. Returns {side: dict(crest_x, crest_height, mean, steepest)} for 'wall' and 'sea',
+    a side None when it has fewer than 3 bins or no crest above the hole."""
+    x = np.asarray(x, np.float64)
+    zb = np.asarray(zb, np.float64)
+    ok = np.isfinite(zb)
+    k_hole = int(np.argmin(np.abs(np.where(ok, x, np.inf) - x_hole)))
+    z_hole = zb[k_hole]
+    out = {}
+    for side, sel in (("wall", ok & (x >= x_lo) & (x <= x[k_hole])),
+                      ("sea", ok & (x >= x[k_hole]) & (x <= x_hi))):
+        idx = np.flatnonzero(sel)
+        if idx.size < 3 or not math.isfinite(z_hole):
+            out[side] = None
+            continue
+        k_crest = int(idx[np.argmax(zb[idx])])
+        rise = float(zb[k_crest] - z_hole)
+        if rise <= 0.0 or k_crest == k_hole:
+            out[side] = None
+            continue
+        a, b = sorted((k_crest, k_hole))
+        seg = np.flatnonzero(ok[a:b + 1]) + a
+        xs, zs = x[seg], zb[seg]
+        steep = 0.0
+        for j in range(xs.size):
+            w = np.abs(xs - xs[j]) <= 0.5 * fit_length
+            if w.sum() >= 3 and np.ptp(xs[w]) > 0:
+                steep = max(steep, abs(float(np.polyfit(xs[w], zs[w], 1)[0])))
+        # mean: over the middle 80 % of the rise (a crest on a plateau has no one x), the first
+        # crossings of 10 % and 90 % of it going out from the hole
+        walk = seg if k_hole == a else seg[::-1]
+        rel = (zb[walk] - z_hole) / rise
+        x10 = float(x[walk[np.argmax(rel >= 0.1)]])
+        x90 = float(x[walk[np.argmax(rel >= 0.9)]])
+        out[side] = dict(crest_x=float(x[k_crest]), crest_height=rise,
+                         mean=0.8 * rise / abs(x90 - x10) if x90 != x10 else math.nan,
+                         steepest=steep)
+    return out
 
 
 def pattern_period_fit(x, profile, lam_min, lam_max, n_scan=400):

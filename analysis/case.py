@@ -144,6 +144,7 @@ def analyze_sediment(sed, case, opts):
     zs_m, x_s_window = bed.scour_depth_in_window(x_bins, erosion_final, x_lo, x_hi)
     sd = bed.scour_and_deposition(x_bins, erosion_final, x_interior)
     first = bed.first_hole(x_bins, erosion_final, L, x_interior)    # REFERENCE X3
+    flanks = bed.first_hole_flanks(x_bins, zb_final, first["scour_x"], L, x_interior, D)
     interior = (x_bins <= x_interior) & np.isfinite(zb_final)
     change = -erosion_final[interior]          # the pattern is that of the bed change
     pattern = dict(fit_period=None, fit_amplitude=None, fit_first_minimum_x=None,
@@ -212,7 +213,7 @@ def analyze_sediment(sed, case, opts):
             f"no bed bin in the scour window [{w0 * L:.3g}, {w1 * L:.3g}] m (bed bins reach x = "
             f"{float(np.nanmax(np.where(np.isfinite(zb[0]), x_bins, np.nan))):.3g} m)"),
         covers_window=bool(np.nanmax(np.where(np.isfinite(zb[0]), x_bins, np.nan)) >= 3 * L / 8),
-        x_s_window=x_s_window, scour_deposition=sd, first_hole=first,
+        x_s_window=x_s_window, scour_deposition=sd, first_hole=first, first_hole_flanks=flanks,
         x_end=x_end, x_interior=x_interior, pattern=pattern, fit=fit, mode_counts=mode_counts,
         phase_centres=(np.arange(n_ph) + 0.5) / n_ph, load_bins=load_bins_mean, ratio_bins=ratio_bins,
         nsnap_bins=nsnap_bins, ratio_mean=ratio_mean, n_cycle_snapshots=int(in_cycle.sum()),
@@ -401,6 +402,13 @@ def _analyze_and_write(tmp, out_dir, case, opts, fluid, sed, fluid_path, sedimen
             first_hole_x=_f(S["first_hole"]["scour_x"]),
             first_hole_x_over_L=_f(S["first_hole"]["scour_x"] / L),
             first_hole_definition="deepest erosion of the final profile in x <= min(L/2, bed interior)",
+            first_hole_flanks=S["first_hole_flanks"],
+            first_hole_flanks_definition=(
+                "per side (wall: x >= 0; sea: up to the first hole's x + 3L/8 within the bed interior) of "
+                "the final profile: crest = highest z_b, crest_height above the hole, mean = slope over the middle "
+                f"80 % of crest_height (its 10 % and 90 % crossings going out from the hole), steepest = largest |slope| of a least-squares line over {bed.FLANK_FIT_DIAMETERS:g} D "
+                "along the flank (tan of the angle; the DEM's still heap stands at 0.29-0.38, "
+                "tests/test_dem_heap.py)"),
             bed_interior_x_max=_f(S["x_interior"]),
             pattern=S["pattern"],
             pattern_period_over_L=_f(S["pattern"]["fit_period"] / L) if S["pattern"]["fit_period"] else None,

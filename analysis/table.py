@@ -6,7 +6,8 @@ case, wave (T, H, h, L, kh, h/L), Zs,m and Zs,m/H, the measured Zs,m and the rel
 formula S and the relative error, x of the deepest scour / deposition over L, pattern period over
 L, the power law a, b of Fig. 10, streaming ratio to Longuet-Higgins and direction agreement, the
 suspended-load ratio at L/8, the duration in periods, the bed's free thickness over the fixed bottom in
-the scour window and what is left of it under the hole at the end (in D), and the checks.
+the scour window and what is left of it under the hole at the end (in D), the steepest slope of the
+first hole's wall-side and seaward flanks (:func:`analysis.bed.hole_flanks`), and the checks.
 
 Trend in relative depth (:func:`kh_trend`, written next to the table as ``<table>.trend.json``): the
 across-case fit Q/H = a / sinh(kh)^p of the identified equilibria S_eq (one per case, its longest
@@ -28,7 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import figures
+from . import bed, figures
 from .io import AnalysisInputError
 
 COLUMNS = ["run", "case", "T", "H", "h", "L", "kh", "h_over_L", "Zs_m", "Zs_m_over_H", "measured_Zs_m",
@@ -38,6 +39,7 @@ COLUMNS = ["run", "case", "T", "H", "h", "L", "kh", "h_over_L", "Zs_m", "Zs_m_ov
            "error_S_eq_vs_measured",
            "streaming_ratio", "streaming_direction_agreement", "suspended_ratio_L8",
            "duration_periods", "free_thickness", "floor_clearance_final_diameters",
+           "flank_steepest_wall", "flank_steepest_sea",
            "checks_passed", "checks_failed"]
 
 
@@ -89,6 +91,8 @@ def row_of(m):
         if b.get("S_eq") and w.get("measured_Zs_m") else None,
         free_thickness=b.get("free_thickness_in_scour_window"),
         floor_clearance_final_diameters=b.get("floor_clearance_final_diameters"),
+        flank_steepest_wall=(first_hole_flanks(m).get("wall") or {}).get("steepest"),
+        flank_steepest_sea=(first_hole_flanks(m).get("sea") or {}).get("steepest"),
         streaming_ratio=f.get("streaming_ratio"),
         streaming_direction_agreement=f.get("direction_agreement"),
         suspended_ratio_L8=t.get("suspended_ratio_cycle_mean"), duration_periods=b.get("duration_periods"),
@@ -177,6 +181,21 @@ def kh_trend(rows):
         zs[length] = f
     out["Zs_m_over_H"] = zs
     return out
+
+
+def first_hole_flanks(m):
+    """The first hole's flanks of one run: from its metrics.json, or, for a metrics.json written
+    before the flank metric, by the same function (analysis.bed.first_hole_flanks) on the final
+    profile in the run's bed_profile.csv; {} when neither has it."""
+    b = m.get("bed") or {}
+    if "first_hole_flanks" in b:
+        return b["first_hole_flanks"] or {}
+    need = ("first_hole_x", "bed_interior_x_max", "grain_diameter")
+    bp = read_csv_columns(Path(m["_dir"]) / "bed_profile.csv") if "_dir" in m else None
+    if bp is None or any(b.get(k) is None for k in need):
+        return {}
+    return bed.first_hole_flanks(bp["x"], bp["zb_final"], b["first_hole_x"], m["wave"]["L"],
+                                 b["bed_interior_x_max"], b["grain_diameter"])
 
 
 def read_csv_columns(path):

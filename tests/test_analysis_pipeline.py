@@ -72,6 +72,15 @@ def test_case_metrics_match_the_prescribed_answers(case_run):
     assert b["deposition_x"] < 3 * 2 * D                        # the antinode at the wall
     assert b["pattern_period_over_L"] == pytest.approx(0.5, rel=0.03)
     assert b["pattern"]["extrema_period"] == pytest.approx(L / 2, rel=0.05)
+    # flanks of the first hole: the prescribed surface's steepest |dz/dx| on each side (wall: from
+    # x = 0; sea: to the hole + 3L/8, past the antinode bar at L/2) and its crest over the hole
+    a_final = zs_expected / float(-synthetic_case.surface(x_expected, 1.0, L))
+    for side, (x0, x1) in (("wall", (0.0, x_expected)), ("sea", (x_expected, x_expected + 0.375 * L))):
+        xs = np.linspace(x0, x1, 4001)
+        zs = a_final * synthetic_case.surface(xs, 1.0, L)
+        fl = b["first_hole_flanks"][side]
+        assert fl["steepest"] == pytest.approx(np.max(np.abs(np.gradient(zs, xs))), rel=0.03)
+        assert fl["crest_height"] == pytest.approx(zs.max() - zs.min(), abs=0.3 * D)
     # Zs ∝ t^0.5 by construction: the fit on the per-snapshot series recovers the exponent
     assert b["power_law_instantaneous"]["b"] == pytest.approx(0.5, abs=0.03)
     # the equilibrium fit is recorded, and S_eq is given only when identified

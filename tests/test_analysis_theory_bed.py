@@ -181,3 +181,40 @@ def test_first_hole_is_the_one_in_front_of_the_wall():
     # a bed shorter than L/2 ends the search at its interior
     short = bed.first_hole(x, erosion, L, 0.2 * L)
     assert short["scour_x"] <= 0.2 * L
+
+
+def test_hole_flanks_of_a_known_asymmetric_hole_and_a_sinusoid():
+    """bed.hole_flanks on profiles with known slopes: a V-shaped hole (wall side 0.20, seaward
+    0.30, crests 2 cm and 3 cm above the hole) on 2 D bins with ±0.3 mm noise, smoothed as the
+    pipeline's profile, and a sinusoidal bed
+    z = a cos(2π x/λ), whose steepest slope is 2π a/λ and whose slope over the middle 80 % of the
+    rise is 1.6 a / (Δθ λ/2π), Δθ = acos(−0.8) − acos(0.8)."""
+    D = 0.004
+    x = np.arange(0.0, 0.6, 2 * D) + D
+    xh = 0.25
+    z = np.where(x < xh, 0.20 * (xh - x), 0.30 * (x - xh))
+    z = np.minimum(z, np.where(x < xh, 0.02, 0.03)) - 0.02
+    z = z + np.random.default_rng(3).uniform(-3e-4, 3e-4, x.size)
+    z = bed.smooth_profile(z, 3)                 # as the pipeline: 5 D moving average on 2 D bins
+    k = int(np.argmin(z))
+    f = bed.hole_flanks(x, z, x[k], 0.0, 0.6, 10 * D)
+    assert f["wall"]["steepest"] == pytest.approx(0.20, rel=0.08)
+    assert f["sea"]["steepest"] == pytest.approx(0.30, rel=0.08)
+    # the 3-bin average fills the V's tip by (0.20 + 0.30) 2D / 3 = 1.3 mm
+    assert f["wall"]["crest_height"] == pytest.approx(0.02, abs=2e-3)
+    assert f["sea"]["crest_height"] == pytest.approx(0.03, abs=2e-3)
+    assert f["wall"]["mean"] == pytest.approx(0.20, rel=0.1)
+    assert f["sea"]["mean"] == pytest.approx(0.30, rel=0.1)
+    # a sinusoid: hole at λ/2, crests at 0 and λ
+    lam, a = 0.8, 0.01
+    xs = np.linspace(0.0, lam, 401)
+    zs = a * np.cos(2 * np.pi * xs / lam)
+    g = bed.hole_flanks(xs, zs, lam / 2, 0.0, lam, 10 * D)
+    for side in ("wall", "sea"):
+        assert g[side]["steepest"] == pytest.approx(2 * np.pi * a / lam, rel=0.01)
+        dth = math.acos(-0.8) - math.acos(0.8)
+        assert g[side]["mean"] == pytest.approx(1.6 * a / (dth * lam / (2 * np.pi)), rel=0.01)
+        assert g[side]["crest_height"] == pytest.approx(2 * a, rel=1e-6)
+    # no crest above the hole on one side (the hole at the end of the profile): None, not 0
+    mono = bed.hole_flanks(xs[:201], zs[:201], lam / 2, 0.0, lam, 10 * D)
+    assert mono["sea"] is None and mono["wall"]["crest_height"] == pytest.approx(2 * a, rel=1e-6)
