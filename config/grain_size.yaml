@@ -1,12 +1,16 @@
-# A coarser representative grain on Xie test 2: 8 mm instead of 4 mm, the same lab grain (0.12 mm) and
+# A coarser representative grain: 8 mm instead of 4 mm, the same lab grain (0.12 mm) and
 # gravity_viscosity scaling, so the bed's clock (sediment_stage/similarity.py) doubles: 66.7 lab
 # periods per model period against 33.3. The contact step is doubled with the diameter (the grain's
 # own time D_m/sqrt(g D_l) doubles), so the contacts are the 4 mm runs' in grain units. It asks whether
-# the hole grows twice as fast per period and whether its equilibrium depth depends on the grain.
-# Over the cached xie2 fluid and closure of the current setup (docs/results.md § A coarser grain):
+# the hole grows twice as fast per period, whether its equilibrium depth depends on the grain, and
+# (tests 1-4 on the 10 cm bed) whether the grain changes the trend of the equilibrium with kh.
+# Over the cached fluid and closure of the current setup (docs/results.md § A coarser grain):
 #   snakemake results/analysis/xie2/d8mm_bed6cm/metrics.json results/analysis/xie2/d8mm_bed10cm{,_seed2}/metrics.json \
 #       --rerun-triggers mtime --profile profiles/default --configfile config/paper.yaml config/kn16.yaml \
-#       config/height_calibration.yaml config/grain_size_xie2.yaml --config 'cases=[xie2]'
+#       config/height_calibration.yaml config/grain_size.yaml --config 'cases=[xie2]'
+#   snakemake results/analysis/xie{1,3,4}/d8mm_bed10cm/metrics.json --rerun-triggers mtime --profile profiles/default \
+#       --configfile config/paper.yaml config/kn16.yaml config/height_calibration.yaml config/grain_size.yaml \
+#       --config 'cases=[xie1,xie3,xie4]'
 sediment:
   sets:
     d8mm_bed6cm:  {grain.diameter: 0.008, contact.dt: 3.6e-5, bed.thickness: 0.06, duration_periods: 90}
