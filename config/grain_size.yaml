@@ -11,10 +11,14 @@
 #   snakemake results/analysis/xie{1,3,4}/d8mm_bed10cm/metrics.json --rerun-triggers mtime --profile profiles/default \
 #       --configfile config/paper.yaml config/kn16.yaml config/height_calibration.yaml config/grain_size.yaml \
 #       --config 'cases=[xie1,xie3,xie4]'
+#   (then results/analysis/xie4/d8mm_bed10cm_180T/metrics.json, the same command, for test 4's equilibrium)
 sediment:
   sets:
     d8mm_bed6cm:  {grain.diameter: 0.008, contact.dt: 3.6e-5, bed.thickness: 0.06, duration_periods: 90}
     d8mm_bed10cm: {grain.diameter: 0.008, contact.dt: 3.6e-5, bed.thickness: 0.10, duration_periods: 120}
+    # continued to 180 T (sediment_stage run --extend-from): for a test whose 120 T record does not fix S_eq
+    d8mm_bed10cm_180T: {grain.diameter: 0.008, contact.dt: 3.6e-5, bed.thickness: 0.10, duration_periods: 180,
+                        extends: d8mm_bed10cm}
     # the same on another random bed: the seed-to-seed spread of the 8 mm equilibrium
     d8mm_bed10cm_seed2: {grain.diameter: 0.008, contact.dt: 3.6e-5, bed.thickness: 0.10, bed.seed: 2,
                          duration_periods: 120}
