@@ -166,7 +166,9 @@ def test_table_across_cases_and_cross_case_figures(case_run, tmp_path, capsys):
     out, m, _ = case_run
     other = tmp_path / "xie1b"
     shutil.copytree(out, other)
-    m2 = dict(m, run="xie1/other_set")
+    # the copy stands for a metrics.json older than the flank metric: the table computes the flanks
+    # from its bed_profile.csv, and must find the first run's own numbers
+    m2 = dict(m, run="xie1/other_set", bed={k: v for k, v in m["bed"].items() if k != "first_hole_flanks"})
     (other / "metrics.json").write_text(json.dumps(m2))
     table = tmp_path / "table.csv"
     rc, stdout, err = run_cli(["table", "--inputs", str(out / "metrics.json"), str(other / "metrics.json"),
@@ -179,6 +181,11 @@ def test_table_across_cases_and_cross_case_figures(case_run, tmp_path, capsys):
     assert [r["case"] for r in rows] == ["xie1", "xie1"]
     assert float(rows[0]["Zs_m"]) == pytest.approx(m["bed"]["Zs_m"], rel=1e-5)
     assert float(rows[0]["streaming_ratio"]) == pytest.approx(m["fluid"]["streaming_ratio"], rel=1e-5)
+    for side in ("wall", "sea"):
+        own = m["bed"]["first_hole_flanks"][side]["steepest"]
+        assert float(rows[0][f"flank_steepest_{side}"]) == pytest.approx(own, rel=1e-5)
+        # from the CSV's printed profile (6 significant digits), the same to 1e-3
+        assert float(rows[1][f"flank_steepest_{side}"]) == pytest.approx(own, rel=1e-3)
     for key in ("fig08", "fig09", "fig10", "fig15", "fig16"):
         assert (tmp_path / "figs" / f"{key}.png").exists() and not (tmp_path / "figs" / f"{key}.pdf").exists()
     # the trend file: one case only, so no slope (said, not fitted)
