@@ -255,18 +255,18 @@ def first_hole_flanks(x, zb, x_hole, L, x_interior, diameter):
 
 
 def hole_flanks(x, zb, x_hole, x_lo, x_hi, fit_length):
-    """The two flanks of a scour hole on a bed profile z_b(x) (**flank slope**, docs/results.md).
+    """The two flanks of a scour hole on a bed profile z_b(x) (module docstring, **Flank slope**).
 
     The wall-side crest is the highest z_b in [x_lo, x_hole], the seaward crest the highest in
-    [x_hole, x_hi]; each flank runs from its crest to the hole's deepest point ``x_hole``. Per flank:
-    ``mean`` = 0.8 × the crest height over the hole / the horizontal distance between the first
-    points, going out from the hole, at 10 % and 90 % of that height (a crest on a plateau has no
-    one x), and ``steepest`` = the largest
-    |dz_b/dx| of a least-squares line over ``fit_length`` (a few grains: the profile's own bin
-    noise is not a slope) slid along the flank. Slopes are tan of the flank angle; the DEM's discs
-    stand at 16–21° (tan 0.29–0.38) in a still heap (tests/test_dem_heap.py), so a flank near that
-    is at repose. Returns {side: dict(crest_x, crest_height, mean, steepest)} for 'wall' and 'sea',
-    a side None when it has fewer than 3 bins or no crest above the hole."""
+    [x_hole, x_hi]; each flank runs from its crest to the hole's deepest point ``x_hole``. Per
+    flank: ``mean`` = 0.8 × the crest height over the hole / the horizontal distance between the
+    first points, going out from the hole, at 10 % and 90 % of that height (a crest on a plateau
+    has no one x); ``steepest`` = the largest |dz_b/dx| of a least-squares line over
+    ``fit_length`` (several bins: the profile's bin noise is not a slope) slid along the flank.
+    Slopes are tan of the flank angle; the DEM's discs stand at 16–21° (tan 0.29–0.38) in a still
+    heap (tests/test_dem_heap.py), so a flank near that is at repose. Returns {side: dict(crest_x,
+    crest_height, mean, steepest)} for 'wall' and 'sea', a side None when it has fewer than 3 bins
+    or no crest above the hole."""
     x = np.asarray(x, np.float64)
     zb = np.asarray(zb, np.float64)
     ok = np.isfinite(zb)

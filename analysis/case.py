@@ -404,11 +404,12 @@ def _analyze_and_write(tmp, out_dir, case, opts, fluid, sed, fluid_path, sedimen
             first_hole_definition="deepest erosion of the final profile in x <= min(L/2, bed interior)",
             first_hole_flanks=S["first_hole_flanks"],
             first_hole_flanks_definition=(
-                "per side (wall: x >= 0; sea: up to the first hole's x + 3L/8 within the bed interior) of "
-                "the final profile: crest = highest z_b, crest_height above the hole, mean = slope over the middle "
-                f"80 % of crest_height (its 10 % and 90 % crossings going out from the hole), steepest = largest |slope| of a least-squares line over {bed.FLANK_FIT_DIAMETERS:g} D "
-                "along the flank (tan of the angle; the DEM's still heap stands at 0.29-0.38, "
-                "tests/test_dem_heap.py)"),
+                "per side (wall: x >= 0; sea: up to the first hole's x + 3L/8 within the bed interior) "
+                "of the final profile: crest = highest z_b, crest_height above the hole, mean = slope "
+                "over the middle 80 % of crest_height (its 10 % and 90 % crossings going out from the "
+                "hole), steepest = largest |slope| of a least-squares line over "
+                f"{bed.FLANK_FIT_DIAMETERS:g} D along the flank (tan of the angle; the DEM's still heap "
+                "stands at 0.29-0.38, tests/test_dem_heap.py)"),
             bed_interior_x_max=_f(S["x_interior"]),
             pattern=S["pattern"],
             pattern_period_over_L=_f(S["pattern"]["fit_period"] / L) if S["pattern"]["fit_period"] else None,

@@ -76,6 +76,7 @@ def row_of(m):
     pl = b.get("power_law") or {}
     sat = b.get("saturation") or {}
     ck = m.get("checks", {})
+    flanks = first_hole_flanks(m)
     return dict(
         run=m["run"], case=m["case"], T=w["T"], H=w["H"], h=w["h"], L=w["L"], kh=w["kh"], h_over_L=w["h_over_L"],
         Zs_m=b.get("Zs_m"), Zs_m_over_H=b.get("Zs_m_over_H"), measured_Zs_m=w.get("measured_Zs_m"),
@@ -91,8 +92,8 @@ def row_of(m):
         if b.get("S_eq") and w.get("measured_Zs_m") else None,
         free_thickness=b.get("free_thickness_in_scour_window"),
         floor_clearance_final_diameters=b.get("floor_clearance_final_diameters"),
-        flank_steepest_wall=(first_hole_flanks(m).get("wall") or {}).get("steepest"),
-        flank_steepest_sea=(first_hole_flanks(m).get("sea") or {}).get("steepest"),
+        flank_steepest_wall=(flanks.get("wall") or {}).get("steepest"),
+        flank_steepest_sea=(flanks.get("sea") or {}).get("steepest"),
         streaming_ratio=f.get("streaming_ratio"),
         streaming_direction_agreement=f.get("direction_agreement"),
         suspended_ratio_L8=t.get("suspended_ratio_cycle_mean"), duration_periods=b.get("duration_periods"),
