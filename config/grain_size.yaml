@@ -12,6 +12,11 @@
 #       --configfile config/paper.yaml config/kn16.yaml config/height_calibration.yaml config/grain_size.yaml \
 #       --config 'cases=[xie1,xie3,xie4]'
 #   (then results/analysis/xie4/d8mm_bed10cm_180T/metrics.json, the same command, for test 4's equilibrium)
+# The same DEM on the exact linear field (the sediment model's own kh trend, docs/results.md § The four tests
+# with an 8 mm grain on the exact linear field), in a run directory of its own, for N = 1..4:
+#   snakemake results/analysis/xieN/d8mm_bed10cm/metrics.json results/analysis/xieN/d8mm_bed10cm_180T/metrics.json \
+#       --profile profiles/default --configfile config/paper.yaml config/paper_xie1_analytic_60T.yaml config/kn16.yaml \
+#       config/grain_size.yaml --config 'cases=[xieN]'
 sediment:
   sets:
     d8mm_bed6cm:  {grain.diameter: 0.008, contact.dt: 3.6e-5, bed.thickness: 0.06, duration_periods: 90}
