@@ -7,7 +7,9 @@ formula S and the relative error, x of the deepest scour / deposition over L, pa
 L, the power law a, b of Fig. 10, streaming ratio to Longuet-Higgins and direction agreement, the
 suspended-load ratio at L/8, the duration in periods, the bed's free thickness over the fixed bottom in
 the scour window and what is left of it under the hole at the end (in D), the steepest slope of the
-first hole's wall-side and seaward flanks (:func:`analysis.bed.hole_flanks`), and the checks.
+first hole's wall-side and seaward flanks (:func:`analysis.bed.hole_flanks`), the node excursion
+A = H/sinh(kh) (:func:`analysis.wave_theory.node_excursion_amplitude`) with S_eq and the measured Zs,m
+over it, and the checks.
 
 Trend in relative depth (:func:`kh_trend`, written next to the table as ``<table>.trend.json``): the
 across-case fit Q/H = a / sinh(kh)^p of the identified equilibria S_eq (one per case, its longest
@@ -29,7 +31,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import bed, figures
+from . import bed, figures, wave_theory
 from .io import AnalysisInputError
 
 COLUMNS = ["run", "case", "T", "H", "h", "L", "kh", "h_over_L", "Zs_m", "Zs_m_over_H", "measured_Zs_m",
@@ -40,6 +42,7 @@ COLUMNS = ["run", "case", "T", "H", "h", "L", "kh", "h_over_L", "Zs_m", "Zs_m_ov
            "streaming_ratio", "streaming_direction_agreement", "suspended_ratio_L8",
            "duration_periods", "free_thickness", "floor_clearance_final_diameters",
            "flank_steepest_wall", "flank_steepest_sea",
+           "node_excursion", "S_eq_over_A", "measured_Zs_m_over_A",
            "checks_passed", "checks_failed"]
 
 
@@ -77,6 +80,7 @@ def row_of(m):
     sat = b.get("saturation") or {}
     ck = m.get("checks", {})
     flanks = first_hole_flanks(m)
+    A = wave_theory.node_excursion_amplitude(w["H"], w["T"], w["h"], k=w["kh"] / w["h"])
     return dict(
         run=m["run"], case=m["case"], T=w["T"], H=w["H"], h=w["h"], L=w["L"], kh=w["kh"], h_over_L=w["h_over_L"],
         Zs_m=b.get("Zs_m"), Zs_m_over_H=b.get("Zs_m_over_H"), measured_Zs_m=w.get("measured_Zs_m"),
@@ -94,6 +98,8 @@ def row_of(m):
         floor_clearance_final_diameters=b.get("floor_clearance_final_diameters"),
         flank_steepest_wall=(flanks.get("wall") or {}).get("steepest"),
         flank_steepest_sea=(flanks.get("sea") or {}).get("steepest"),
+        node_excursion=A, S_eq_over_A=b["S_eq"] / A if b.get("S_eq") else None,
+        measured_Zs_m_over_A=w["measured_Zs_m"] / A if w.get("measured_Zs_m") else None,
         streaming_ratio=f.get("streaming_ratio"),
         streaming_direction_agreement=f.get("direction_agreement"),
         suspended_ratio_L8=t.get("suspended_ratio_cycle_mean"), duration_periods=b.get("duration_periods"),

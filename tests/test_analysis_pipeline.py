@@ -186,6 +186,14 @@ def test_table_across_cases_and_cross_case_figures(case_run, tmp_path, capsys):
         assert float(rows[0][f"flank_steepest_{side}"]) == pytest.approx(own, rel=1e-5)
         # from the CSV's printed profile (6 significant digits), the same to 1e-3
         assert float(rows[1][f"flank_steepest_{side}"]) == pytest.approx(own, rel=1e-3)
+    # the node excursion A = H/sinh(kh) (REFERENCE §1: 37.4 mm for test 1) and the depths over it
+    A = m["wave"]["H"] / math.sinh(m["wave"]["kh"])
+    assert float(rows[0]["node_excursion"]) == pytest.approx(A, rel=1e-6)
+    assert float(rows[0]["measured_Zs_m_over_A"]) == pytest.approx(0.013 / A, rel=1e-6)
+    if m["bed"].get("S_eq"):
+        assert float(rows[0]["S_eq_over_A"]) == pytest.approx(m["bed"]["S_eq"] / A, rel=1e-5)
+    else:
+        assert rows[0]["S_eq_over_A"] == ""
     for key in ("fig08", "fig09", "fig10", "fig15", "fig16"):
         assert (tmp_path / "figs" / f"{key}.png").exists() and not (tmp_path / "figs" / f"{key}.pdf").exists()
     # the trend file: one case only, so no slope (said, not fitted)

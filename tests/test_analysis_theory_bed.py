@@ -9,15 +9,16 @@ import pytest
 from analysis import bed, synthetic, wave_theory
 
 D = 0.004
-# REFERENCE §1 table / §9: T, H, L (linear), kh, U_b node, S_Xie (cm), LH max (cm/s), delta (mm)
-CASES = [(1.17, 0.050, 1.7118, 1.1012, 0.2007, 1.350, 1.03, 0.610),
-         (1.32, 0.075, 2.0020, 0.9415, 0.3284, 2.681, 2.67, 0.648),
-         (1.53, 0.055, 2.3981, 0.7860, 0.2598, 2.657, 1.61, 0.698),
-         (1.86, 0.055, 3.0045, 0.6274, 0.2776, 3.783, 1.79, 0.769)]
+# REFERENCE §1 table / §9: T, H, L (linear), kh, U_b node, A node (mm), S_Xie (cm), LH max (cm/s),
+# delta (mm)
+CASES = [(1.17, 0.050, 1.7118, 1.1012, 0.2007, 37.4, 1.350, 1.03, 0.610),
+         (1.32, 0.075, 2.0020, 0.9415, 0.3284, 69.0, 2.681, 2.67, 0.648),
+         (1.53, 0.055, 2.3981, 0.7860, 0.2598, 63.3, 2.657, 1.61, 0.698),
+         (1.86, 0.055, 3.0045, 0.6274, 0.2776, 82.2, 3.783, 1.79, 0.769)]
 
 
-@pytest.mark.parametrize("T,H,L,kh,Ub,S_cm,lh_cm,delta_mm", CASES)
-def test_wave_formulas_against_reference(T, H, L, kh, Ub, S_cm, lh_cm, delta_mm):
+@pytest.mark.parametrize("T,H,L,kh,Ub,A_mm,S_cm,lh_cm,delta_mm", CASES)
+def test_wave_formulas_against_reference(T, H, L, kh, Ub, A_mm, S_cm, lh_cm, delta_mm):
     h = 0.30
     k = wave_theory.wavenumber(T, h)
     # W1, W2: tabulated to 5 significant figures -> 1e-4 relative
@@ -26,6 +27,11 @@ def test_wave_formulas_against_reference(T, H, L, kh, Ub, S_cm, lh_cm, delta_mm)
     assert (2 * math.pi / T) ** 2 == pytest.approx(9.81 * k * math.tanh(k * h), rel=1e-12)
     # W5: near-bed velocity amplitude at the node, tabulated to 4 digits
     assert float(wave_theory.near_bed_velocity_amplitude(L / 4, H, T, h)) == pytest.approx(Ub, rel=1e-3)
+    # the node excursion A = U_b/omega = H/sinh(kh), tabulated to 0.1 mm
+    A = wave_theory.node_excursion_amplitude(H, T, h)
+    assert A * 1e3 == pytest.approx(A_mm, abs=0.051)
+    assert A * 2 * math.pi / T == pytest.approx(float(wave_theory.near_bed_velocity_amplitude(L / 4, H, T, h)),
+                                                rel=1e-9)
     # X1: Xie formula, exact to 1e-3 cm
     assert wave_theory.xie_max_scour(H, T, h) * 100 == pytest.approx(S_cm, abs=1e-3)
     # S1: max |u_s| at L/8, negative there (toward the wall = the antinode), 3 significant digits
