@@ -27,3 +27,6 @@ sediment:
     # the same on another random bed: the seed-to-seed spread of the 8 mm equilibrium
     d8mm_bed10cm_seed2: {grain.diameter: 0.008, contact.dt: 3.6e-5, bed.thickness: 0.10, bed.seed: 2,
                          duration_periods: 120}
+    # and continued to 180 T: the bed-to-bed spread of the equilibrium itself
+    d8mm_bed10cm_seed2_180T: {grain.diameter: 0.008, contact.dt: 3.6e-5, bed.thickness: 0.10, bed.seed: 2,
+                              duration_periods: 180, extends: d8mm_bed10cm_seed2}
