@@ -168,7 +168,9 @@ def test_table_across_cases_and_cross_case_figures(case_run, tmp_path, capsys):
     shutil.copytree(out, other)
     # the copy stands for a metrics.json older than the flank metric: the table computes the flanks
     # from its bed_profile.csv, and must find the first run's own numbers
-    m2 = dict(m, run="xie1/other_set", bed={k: v for k, v in m["bed"].items() if k != "first_hole_flanks"})
+    # (and it carries an equilibrium of 2 cm, so that S_eq/A is checked with a known value)
+    m2 = dict(m, run="xie1/other_set", bed=dict({k: v for k, v in m["bed"].items() if k != "first_hole_flanks"},
+                                                S_eq=0.02))
     (other / "metrics.json").write_text(json.dumps(m2))
     table = tmp_path / "table.csv"
     rc, stdout, err = run_cli(["table", "--inputs", str(out / "metrics.json"), str(other / "metrics.json"),
@@ -190,6 +192,7 @@ def test_table_across_cases_and_cross_case_figures(case_run, tmp_path, capsys):
     A = m["wave"]["H"] / math.sinh(m["wave"]["kh"])
     assert float(rows[0]["node_excursion"]) == pytest.approx(A, rel=1e-6)
     assert float(rows[0]["measured_Zs_m_over_A"]) == pytest.approx(0.013 / A, rel=1e-6)
+    assert float(rows[1]["S_eq_over_A"]) == pytest.approx(0.02 / A, rel=1e-6)
     if m["bed"].get("S_eq"):
         assert float(rows[0]["S_eq_over_A"]) == pytest.approx(m["bed"]["S_eq"] / A, rel=1e-5)
     else:
