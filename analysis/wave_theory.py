@@ -73,8 +73,8 @@ def near_bed_velocity_amplitude(x, H, period, depth, k=None):
 def node_excursion_amplitude(H, period, depth, k=None):
     """A = U_0(node)/ω = H/sinh(kh) [m]: the linear first-harmonic amplitude of the water
     particles' horizontal excursion at the bed under the node (REFERENCE §1's dispersion table:
-    37.4, 69.0, 63.3, 82.2 mm for Xie tests 1-4). The length over which the near-bed flow moves
-    grains back and forth at the hole; docs/results.md compares S_eq/A across the tests."""
+    37.4, 69.0, 63.3, 82.2 mm for Xie tests 1-4): half the stroke of the near-bed flow's back and
+    forth at the hole; docs/results.md compares S_eq/A across the tests."""
     if k is None:
         k = wavenumber(period, depth)
     return H / math.sinh(k * depth)
