@@ -2,6 +2,7 @@
 import sys
 
 from sediment_stage.config import ConfigError as SedimentConfigError
+from sediment_stage.config import canonical as SEDIMENT_CANONICAL
 from sediment_stage.config import validate as SEDIMENT_DEFAULTS
 from fluid_stage import wave_theory
 
@@ -189,7 +190,7 @@ BED_KEYS = ("grain", "contact", "bed", "health")
 
 
 def bed_config(case, sed):
-    c = sediment_config(case, sed)
+    c = SEDIMENT_CANONICAL(sediment_config(case, sed))    # a neutral new key keeps the bed's name
     return {k: c[k] for k in BED_KEYS}
 
 

@@ -45,6 +45,10 @@ SCHEMA = {
                                      "description": "k_s [N/m]; null: Eq. 17 k_n/(2(1+ν))"},
             "poisson": {"type": "number", "minimum": 0, "maximum": 0.5, "default": 0.3},
             "friction": {**NONNEG, "default": 0.55, "description": "Coulomb μ (Eq. 15)"},
+            "rolling_friction": {**NONNEG, "default": 0.0,
+                                 "description": "rolling resistance μ_r (EPSD2: |M_r| ≤ μ_r R_r e_n, "
+                                                "k_r = k_s R_r²; kernels.rolling_torque); 0 = off, "
+                                                "the paper's free-rolling discs"},
             "damping": {"enum": list(C.DAMPING_SETS), "default": "ratio",
                         "description": "ratio: c = 2ζ√(m_eff k); paper: Eq. 17 literal"},
             "damping_ratio_normal": {**NONNEG, "default": 0.3},
@@ -210,6 +214,25 @@ def load(path) -> dict:
     return validate(raw)
 
 
+# Keys added after runs were recorded, with the value at which the code runs bit for bit as it
+# did before them (tests/test_dem_rolling.py checks the rolling moment's).
+NEUTRAL_DEFAULTS = {("contact", "rolling_friction"): 0.0}
+
+
+def canonical(cfg):
+    """The configuration as records compare it (config hash, extension check, bed name): a key of
+    NEUTRAL_DEFAULTS at its neutral value leaves it, so runs recorded before the key existed keep
+    their beds' names and can still be resumed and extended."""
+    c = json.loads(json.dumps(cfg))
+    for path, neutral in NEUTRAL_DEFAULTS.items():
+        d = c
+        for k in path[:-1]:
+            d = d.get(k) if isinstance(d, dict) else None
+        if isinstance(d, dict) and d.get(path[-1], neutral) == neutral:
+            d.pop(path[-1], None)
+    return c
+
+
 def contact_parameters(cfg):
     """ContactParams from the config (Eqs. 16–17, damping set); refuses Δt above the limit."""
     g, c = cfg["grain"], cfg["contact"]
@@ -227,14 +250,15 @@ def contact_parameters(cfg):
         cn_gw = C.damping_coefficient(zn, m, kn)
         cs_gw = C.damping_coefficient(zt, m, ks)
     limit, which = C.contact_step_limit(m, inertia, g["diameter"] / 2, kn, ks, cn_gg, cs_gg,
-                                        cn_gw, cs_gw)
+                                        cn_gw, cs_gw, rolling=c["rolling_friction"] > 0)
     if c["dt"] > limit:
         raise ConfigError(
             f"config key contact.dt = {c['dt']} s is above the stability limit {limit:.4g} s of "
             f"the chosen parameters (k_n = {kn:.4g} N/m, {which} contact); allowed: dt <= "
             f"{limit:.4g} s")
     mu = c["friction"]
-    return ContactParams(kn, ks, cn_gg, cs_gg, cn_gw, cs_gw, mu, c["clip_tension"])
+    return ContactParams(kn, ks, cn_gg, cs_gg, cn_gw, cs_gw, mu, c["clip_tension"],
+                         c["rolling_friction"])
 
 
 def health_bounds(cfg):

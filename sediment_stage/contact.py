@@ -82,10 +82,28 @@ def oscillator_step_limit(omega, zeta):
     return 2.0 * (math.sqrt(1.0 + zeta ** 2) - zeta) / omega
 
 
-def contact_step_limit(mass, inertia, radius, kn, ks, cn_gg, cs_gg, cn_gw, cs_gw):
+def contact_step_limit(mass, inertia, radius, kn, ks, cn_gg, cs_gg, cn_gw, cs_gw, rolling=False):
     """Stability limit of one contact: min over normal and tangential (with rotation) modes of
-    the grain pair and the grain–wall contact. Returns (dt_limit, which)."""
+    the grain pair and the grain–wall contact. Returns (dt_limit, which).
+
+    With rolling resistance (``rolling``; k_r = k_s R_r², kernels.rolling_torque) two more modes:
+    the pair's counter-rotation (θ_i = −θ_j leaves the slip alone, so ω² = k_r/(I/2) with
+    R_r = R/2), and at a wall the tangential spring and the rolling spring on one disc, a
+    two-degree-of-freedom system (slip u, rotation θ; K = [[k_s, k_s R], [k_s R, k_s R² + k_r]],
+    M = diag(m, I)) whose highest ω² is the larger eigenvalue of M^-1/2 K M^-1/2, taken with the
+    tangential damping ratio."""
     out = []
+    if rolling and ks > 0:
+        w_pair = math.sqrt(ks * (radius / 2.0) ** 2 / (inertia / 2.0))
+        out.append((oscillator_step_limit(w_pair, 0.0), "grain-grain rolling"))
+        kr = ks * radius ** 2           # R_r = R at a wall
+        a = ks / mass
+        b = ks * radius / math.sqrt(mass * inertia)
+        d = (ks * radius ** 2 + kr) / inertia
+        lam = 0.5 * (a + d) + math.sqrt((0.5 * (a - d)) ** 2 + b * b)
+        m_t = 1.0 / (1.0 / mass + radius ** 2 / inertia)
+        z_t = cs_gw / (2.0 * math.sqrt(m_t * ks))
+        out.append((oscillator_step_limit(math.sqrt(lam), z_t), "grain-wall tangential+rolling"))
     for label, m_n, inv_t, cn, cs in (
             ("grain-grain", mass / 2.0, 2.0 / mass + 2.0 * radius ** 2 / inertia, cn_gg, cs_gg),
             ("grain-wall", mass, 1.0 / mass + radius ** 2 / inertia, cn_gw, cs_gw)):

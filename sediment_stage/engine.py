@@ -36,10 +36,11 @@ class ContactParams:
     cs_gw: float
     mu: float
     clip_tension: bool = False
+    mu_r: float = 0.0           # rolling resistance (kernels.rolling_torque); 0: free rolling
 
     def array(self):
         return np.array([self.kn, self.ks, self.cn_gg, self.cs_gg, self.cn_gw, self.cs_gw,
-                         self.mu, float(self.clip_tension)], dtype=np.float64)
+                         self.mu, float(self.clip_tension), self.mu_r], dtype=np.float64)
 
 
 @dataclass
@@ -152,11 +153,12 @@ class DemSystem:
         # unsigned: numba emits no negative-index wraparound for the gathers through it
         self.nbr = np.zeros((n, max_neighbours), np.uint32)
         self.nnbr = np.zeros(n, np.int32)
-        self.spring = np.zeros((n, max_neighbours))
+        # per contact: [..., 0] tangential spring (Eq. 13), [..., 1] rolling moment on the row's grain
+        self.spring = np.zeros((n, max_neighbours, 2))
         # half table (each pair once; a full table only from older checkpoints)
         self.half_list = False
         self.acc = np.zeros((n, 5))         # half table: scattered pair sums (zero between substeps)
-        self.wall_spring = np.zeros((n, 3))
+        self.wall_spring = np.zeros((n, 3, 2))
         self.xref, self.zref = self.x.copy(), self.z.copy()
         # bed-surface columns of width D over the domain
         x0 = domain.x_left
@@ -196,7 +198,7 @@ class DemSystem:
         c = self.contact
         limit, which = contact_step_limit(float(self.mass[i]), float(self.inertia[i]),
                                           float(self.radius[i]), c.kn, c.ks, c.cn_gg, c.cs_gg,
-                                          c.cn_gw, c.cs_gw)
+                                          c.cn_gw, c.cs_gw, rolling=c.mu_r > 0)
         if self.dt > limit * (1.0 + 1e-12):
             raise HealthError(
                 f"DEM health check failed before step 1: dt = {self.dt:.4g} s is above the "
@@ -377,7 +379,7 @@ class DemSystem:
                             + 0.5 * self.inertia[f] * self.om[f] ** 2))
 
     def elastic_energy(self):
-        """Spring energy of the current contacts (normal + tangential), each pair once."""
+        """Spring energy of the current contacts (normal + tangential + rolling), each pair once."""
         e = 0.0
         kn, ks = self.contact.kn, self.contact.ks
         for i in range(self.n):
@@ -390,16 +392,21 @@ class DemSystem:
                 if ov > 0:
                     # full table: a grain pair appears in both rows
                     w = 0.5 if (self.free[j] and not self.half_list) else 1.0
-                    e += w * (0.5 * kn * ov ** 2 + 0.5 * ks * self.spring[i, k] ** 2)
+                    e += w * (0.5 * kn * ov ** 2 + 0.5 * ks * self.spring[i, k, 0] ** 2)
+                    if self.contact.mu_r > 0:
+                        rr = self.radius[i] * self.radius[j] / (self.radius[i] + self.radius[j])
+                        e += w * 0.5 * self.spring[i, k, 1] ** 2 / (ks * rr * rr)
             if not self.free0[i]:
                 continue
             r = self.radius[i]
-            for ov, s in ((self.domain.x_left - (self.x[i] - r), self.wall_spring[i, 0]),
-                          (self.domain.z_bottom - (self.z[i] - r), self.wall_spring[i, 1]),
-                          ((self.x[i] + r) - self.domain.x_right if not self.domain.periodic
-                           else -1.0, self.wall_spring[i, 2])):
+            for ov, (s, mr) in ((self.domain.x_left - (self.x[i] - r), self.wall_spring[i, 0]),
+                                (self.domain.z_bottom - (self.z[i] - r), self.wall_spring[i, 1]),
+                                ((self.x[i] + r) - self.domain.x_right if not self.domain.periodic
+                                 else -1.0, self.wall_spring[i, 2])):
                 if ov > 0:
                     e += 0.5 * kn * ov ** 2 + 0.5 * ks * s ** 2
+                    if self.contact.mu_r > 0:
+                        e += 0.5 * mr ** 2 / (ks * r * r)
         return e
 
     def potential_energy(self):
@@ -428,6 +435,10 @@ class DemSystem:
         for k in self.STATE:
             if k in ("free", "frozen", "slow") and k not in st:
                 continue                    # a checkpoint from before the freeze shortcut
+            if k in ("spring", "wall_spring") and np.ndim(st[k]) == 2:
+                getattr(self, k)[..., 0] = st[k]    # from before the rolling moment
+                getattr(self, k)[..., 1] = 0.0
+                continue
             if k == "ff" and np.shape(st[k])[1] == 2:   # from before the dispersion's ζ
                 self.ff[:, :2] = st[k]
                 self.ff[:, 2] = 0.0

@@ -27,7 +27,11 @@ Sign conventions: for particle i and a partner j, ``n`` is the unit vector from 
 the velocity of a surface point at offset r is ``omega * (-r_z, r_x)``. Torque τ = r_x F_z − r_z F_x.
 
 Parameter arrays (all float64, unpacked into named locals at the top of ``particle_range``):
-  cp  contact: kn, ks, cn_gg, cs_gg, cn_gw, cs_gw, mu, clip_tension (0/1)
+  cp  contact: kn, ks, cn_gg, cs_gg, cn_gw, cs_gw, mu, clip_tension (0/1), mu_r (rolling, 0 off)
+
+History per contact: ``spring[i, k, 0]`` the tangential displacement (Eq. 13), ``spring[i, k, 1]``
+the rolling-resistance moment on grain i (``rolling_torque``; zero while μ_r = 0); ``wall_spring``
+the same per wall slot.
   dom domain: x_left, x_right, z_bottom, periodic (0/1), period, skin, cell_size
   fp  fluid: on (0/1), rho_f, nu, A2, C_L, lift_model (0 none, 1 paper, 2 vorticity),
       drag_law (0 paper, 1 schiller_naumann), velocity_scale, exposure (0 none, 1 bed_following),
@@ -82,6 +86,22 @@ def contact_force(nx, nz, overlap, dvx, dvz, wsum, spring, kn, ks, cn, cs, mu, c
     fx = -fn * nx + ft * tx
     fz = -fn * nz + ft * tz
     return fx, fz, ft, s, fn_el
+
+
+@njit(**JIT_INNER)
+def rolling_torque(moment, om_rel, kr, m_max, dt):
+    """Rolling resistance, elastic–plastic spring (EPSD2 of Ai et al. 2011 after Iwashita & Oda
+    1998; LIGGGHTS' ``rolling_friction epsd2``). Not in the paper (its discs roll freely): off at
+    μ_r = 0.
+
+    ``moment`` = stored moment on grain i, ``om_rel`` = ω_i − ω_j (ω_j = 0 for a wall or a fixed
+    grain), k_r = k_s R_r² with R_r = R_i R_j/(R_i + R_j) (R_i at a wall), m_max = μ_r R_r e_n.
+    Incremental spring M ← M − k_r ω_rel Δt, capped at full mobilisation |M| ≤ μ_r R_r e_n (no
+    viscous part, as EPSD2). Returns the new moment on i; the partner gets −M."""
+    m = moment - kr * om_rel * dt
+    if abs(m) > m_max:
+        m = math.copysign(m_max, m)
+    return m
 
 
 @njit(**JIT_INNER)
@@ -424,7 +444,7 @@ def particle_range(i0, i1, dt, t, fluid_now, gstep, ff, xr, zr, vxr, vzr, omr, x
                 rs = ri + rj
                 d2 = dx * dx + dz * dz
                 if d2 >= rs * rs:
-                    spring[i, k] = 0.0
+                    spring[i, k, 0] = 0.0
                     continue
                 dist = math.sqrt(d2)
                 inv = 1.0 / dist
@@ -440,9 +460,9 @@ def particle_range(i0, i1, dt, t, fluid_now, gstep, ff, xr, zr, vxr, vzr, omr, x
                     cs = cs_gw
                 wsum = omi * ri + omr[j] * rj
                 cfx, cfz, ft, s, fel = contact_force(nx, nz, ov, vxr[j] - vxi, vzr[j] - vzi,
-                                                     wsum, spring[i, k], kn, ks, cn, cs, mu,
+                                                     wsum, spring[i, k, 0], kn, ks, cn, cs, mu,
                                                      clip, dt)
-                spring[i, k] = s
+                spring[i, k, 0] = s
                 fx += cfx
                 fz += cfz
                 tq += ri * ft
@@ -475,41 +495,44 @@ def particle_range(i0, i1, dt, t, fluid_now, gstep, ff, xr, zr, vxr, vzr, omr, x
         wsum = omi * ri
         ov = x_left - (xi - ri)
         if ov > 0.0 and periodic == 0:
-            cfx, cfz, ft, s, fel = contact_force(-1.0, 0.0, ov, -vxi, -vzi, wsum, wall_spring[i, 0],
+            cfx, cfz, ft, s, fel = contact_force(-1.0, 0.0, ov, -vxi, -vzi, wsum,
+                                                 wall_spring[i, 0, 0],
                                                  kn, ks, cn_gw, cs_gw, mu, clip, dt)
-            wall_spring[i, 0] = s
+            wall_spring[i, 0, 0] = s
             fx += cfx
             fz += cfz
             tq += ri * ft
             nc += 1
             ovmax = max(ovmax, ov)
         else:
-            wall_spring[i, 0] = 0.0
+            wall_spring[i, 0, 0] = 0.0
         ov = z_bottom - (zi - ri)
         if ov > 0.0:
-            cfx, cfz, ft, s, fel = contact_force(0.0, -1.0, ov, -vxi, -vzi, wsum, wall_spring[i, 1],
+            cfx, cfz, ft, s, fel = contact_force(0.0, -1.0, ov, -vxi, -vzi, wsum,
+                                                 wall_spring[i, 1, 0],
                                                  kn, ks, cn_gw, cs_gw, mu, clip, dt)
-            wall_spring[i, 1] = s
+            wall_spring[i, 1, 0] = s
             fx += cfx
             fz += cfz
             tq += ri * ft
             nc += 1
             ovmax = max(ovmax, ov)
         else:
-            wall_spring[i, 1] = 0.0
+            wall_spring[i, 1, 0] = 0.0
         if periodic == 0:
             ov = (xi + ri) - x_right
             if ov > 0.0:
-                cfx, cfz, ft, s, fel = contact_force(1.0, 0.0, ov, -vxi, -vzi, wsum, wall_spring[i, 2],
-                                                     kn, ks, cn_gw, cs_gw, mu, clip, dt)
-                wall_spring[i, 2] = s
+                cfx, cfz, ft, s, fel = contact_force(1.0, 0.0, ov, -vxi, -vzi, wsum,
+                                                 wall_spring[i, 2, 0],
+                                                 kn, ks, cn_gw, cs_gw, mu, clip, dt)
+                wall_spring[i, 2, 0] = s
                 fx += cfx
                 fz += cfz
                 tq += ri * ft
                 nc += 1
                 ovmax = max(ovmax, ov)
             else:
-                wall_spring[i, 2] = 0.0
+                wall_spring[i, 2, 0] = 0.0
         # gravity with buoyancy (net weight, Eq. 20) and fluid forces (Eqs. 19–20)
         fz -= weight[i]
         zsurf = 0.0
@@ -648,7 +671,7 @@ def pair_forces_range(i0, i1, dt, xr, zr, vxr, vzr, omr, radius, free, nbr, nnbr
             rs = ri + rj
             d2 = dx * dx + dz * dz
             if d2 >= rs * rs:
-                spring[i, k] = 0.0
+                spring[i, k, 0] = 0.0
                 continue
             dist = math.sqrt(d2)
             inv = 1.0 / dist
@@ -663,8 +686,8 @@ def pair_forces_range(i0, i1, dt, xr, zr, vxr, vzr, omr, radius, free, nbr, nnbr
                 cs = cs_gw
             wsum = omi * ri + omr[j] * rj
             cfx, cfz, ft, sp, fel = contact_force(nx, nz, ov, vxr[j] - vxi, vzr[j] - vzi, wsum,
-                                                  spring[i, k], kn, ks, cn, cs, mu, clip, dt)
-            spring[i, k] = sp
+                                                  spring[i, k, 0], kn, ks, cn, cs, mu, clip, dt)
+            spring[i, k, 0] = sp
             fx += cfx
             fz += cfz
             tq += ri * ft
@@ -708,6 +731,70 @@ def gather_blocks(i0, i1, acc_t, acc):
         acc[i, 2] = f2
         acc[i, 3] = f3
         acc[i, 4] = f4
+
+
+@njit(**JIT_INNER)
+def rolling_range(i0, i1, dt, xr, zr, omr, radius, free, nbr, nnbr, spring, wall_spring, cp, dom,
+                  accb):
+    """Rolling-resistance moments of rows i0..i1 (``rolling_torque``), run only when μ_r > 0 and
+    as a pass of its own, so that the default path compiles to the arithmetic without it (inline,
+    the branch changed LLVM's contractions and so the default run's bits): each pair of
+    the half table once, +M on i and −M on j into ``accb``'s torque column, and each free
+    grain's wall contacts (the slots of ``particle_range``). Separated pairs and walls drop
+    their moment."""
+    kn = cp[0]
+    ks = cp[1]
+    mur = cp[8]
+    x_left = dom[0]
+    x_right = dom[1]
+    z_bottom = dom[2]
+    periodic = int(dom[3])
+    period = dom[4]
+    half_period = 0.5 * period
+    for i_signed in range(i0, i1):
+        i = np.uint64(i_signed)
+        xi = xr[i]
+        zi = zr[i]
+        omi = omr[i]
+        ri = radius[i]
+        for k_signed in range(nnbr[i]):
+            k = np.uint64(k_signed)
+            j = nbr[i, k]
+            dx = xr[j] - xi
+            if periodic != 0:
+                if dx > half_period:
+                    dx -= period
+                elif dx < -half_period:
+                    dx += period
+            dz = zr[j] - zi
+            rj = radius[j]
+            rs = ri + rj
+            d2 = dx * dx + dz * dz
+            if d2 >= rs * rs:
+                spring[i, k, 1] = 0.0
+                continue
+            rr = ri * rj / rs
+            m = rolling_torque(spring[i, k, 1], omi - omr[j], ks * rr * rr,
+                               mur * rr * kn * (rs - math.sqrt(d2)), dt)
+            spring[i, k, 1] = m
+            accb[i, 2] += m
+            accb[j, 2] -= m
+        if free[i] == 0:
+            continue
+        kr = ks * ri * ri
+        for w in range(3):
+            if w == 0:
+                ov = x_left - (xi - ri) if periodic == 0 else -1.0
+            elif w == 1:
+                ov = z_bottom - (zi - ri)
+            else:
+                ov = (xi + ri) - x_right if periodic == 0 else -1.0
+            if ov > 0.0:
+                m = rolling_torque(wall_spring[i, w, 1], omi, kr, mur * ri * kn * ov, dt)
+                wall_spring[i, w, 1] = m
+                accb[i, 2] += m
+            else:
+                wall_spring[i, w, 1] = 0.0
 
 
 # ---------------------------------------------------------------------------------------------
@@ -760,7 +847,7 @@ def build_cells(x, z, dom, cell):
 @njit(**JIT_INNER)
 def neighbours_of(i, x, z, radius, free, dom, start, idx, cell_of, ncx, ncz,
                   nbr, nnbr, spring, old_nbr, old_nnbr, old_spring, err_code, err_val, half_table):
-    """Rebuild row i of the Verlet table; carry each surviving pair's tangential spring.
+    """Rebuild row i of the Verlet table; carry each surviving pair's springs (tangential, rolling).
 
     Full table (``half_table`` 0, gather form for prange): row i of a free grain lists every
     partner. Half table (1, serial): row i lists the partners j > i of pairs with at least one
@@ -814,18 +901,22 @@ def neighbours_of(i, x, z, radius, free, dom, start, idx, cell_of, ncx, ncz,
                         return
                     nbr[i, cnt] = j
                     sp = 0.0
+                    sr = 0.0
                     found = False
                     for q in range(old_nnbr[i]):
                         if old_nbr[i, q] == j:
-                            sp = old_spring[i, q]
+                            sp = old_spring[i, q, 0]
+                            sr = old_spring[i, q, 1]
                             found = True
                             break
                     if not found:
                         for q in range(old_nnbr[j]):
                             if old_nbr[j, q] == i:
-                                sp = old_spring[j, q]
+                                sp = old_spring[j, q, 0]
+                                sr = -old_spring[j, q, 1]   # the moment on j is minus i's
                                 break
-                    spring[i, cnt] = sp
+                    spring[i, cnt, 0] = sp
+                    spring[i, cnt, 1] = sr
                     cnt += 1
     nnbr[i] = cnt
 
@@ -978,8 +1069,10 @@ def advance_serial(n_steps, step0, n_fluid, ff, dt, t0, x, z, vx, vz, om, xb, zb
     ``half``: 0 full Verlet table (gather form); 1 half table (each pair once, Newton's third law
     scattered through ``acc``, zero between substeps) in one fused pass; 2 half table in two
     passes, pair forces into ``acc`` then the update (fewer memory streams per loop: faster once
-    the state outgrows L2)."""
+    the state outgrows L2). With μ_r > 0 the rolling moments go into ``acc`` before the update
+    (both half-table layouts read it there)."""
     n = x.size
+    rolling = cp[8] > 0.0
     lim2 = (0.5 * dom[5]) ** 2
     done = 0
     bad = -1
@@ -991,6 +1084,9 @@ def advance_serial(n_steps, step0, n_fluid, ff, dt, t0, x, z, vx, vz, om, xb, zb
             if half == 2:
                 pair_forces_range(0, n, dt, x, z, vx, vz, om, radius, free, nbr, nnbr, spring,
                                   cp, dom, acc)
+            if rolling:
+                rolling_range(0, n, dt, x, z, om, radius, free, nbr, nnbr, spring, wall_spring,
+                              cp, dom, acc)
             bad, need = particle_range(0, n, dt, t, fluid_now, step0 + step, ff,
                                x, z, vx, vz, om, xb, zb, vxb, vzb, omb, hx, hz, ho,
                               radius, inv_mt, inv_inertia, weight, mass, inertia, vol_w, free,
@@ -1002,6 +1098,9 @@ def advance_serial(n_steps, step0, n_fluid, ff, dt, t0, x, z, vx, vz, om, xb, zb
             if half == 2:
                 pair_forces_range(0, n, dt, xb, zb, vxb, vzb, omb, radius, free, nbr, nnbr, spring,
                                   cp, dom, acc)
+            if rolling:
+                rolling_range(0, n, dt, xb, zb, omb, radius, free, nbr, nnbr, spring, wall_spring,
+                              cp, dom, acc)
             bad, need = particle_range(0, n, dt, t, fluid_now, step0 + step, ff,
                                xb, zb, vxb, vzb, omb, x, z, vx, vz, om, hx, hz, ho,
                               radius, inv_mt, inv_inertia, weight, mass, inertia, vol_w, free,
@@ -1046,6 +1145,7 @@ def advance_parallel(n_steps, step0, n_fluid, ff, dt, t0, x, z, vx, vz, om, xb, 
     into the block's own accumulator ``acc_t[b]`` (no races, no allocation), then each block
     gathers its grains' sums and runs the update (walls, fluid, integration, diagnostics)."""
     n = x.size
+    rolling = cp[8] > 0.0
     nblk = acc_t.shape[0]
     BLOCK = (n + nblk - 1) // nblk
     lim2 = (0.5 * dom[5]) ** 2
@@ -1059,6 +1159,9 @@ def advance_parallel(n_steps, step0, n_fluid, ff, dt, t0, x, z, vx, vz, om, xb, 
             for b in prange(nblk):
                 pair_forces_range(b * BLOCK, min(n, (b + 1) * BLOCK), dt, x, z, vx, vz, om,
                                   radius, free, nbr, nnbr, spring, cp, dom, acc_t[b])
+                if rolling:
+                    rolling_range(b * BLOCK, min(n, (b + 1) * BLOCK), dt, x, z, om, radius, free,
+                                  nbr, nnbr, spring, wall_spring, cp, dom, acc_t[b])
             for b in prange(nblk):
                 gather_blocks(b * BLOCK, min(n, (b + 1) * BLOCK), acc_t, acc)
                 particle_range(b * BLOCK, min(n, (b + 1) * BLOCK), dt, t, fluid_now, step0 + step, ff,
@@ -1072,6 +1175,9 @@ def advance_parallel(n_steps, step0, n_fluid, ff, dt, t0, x, z, vx, vz, om, xb, 
             for b in prange(nblk):
                 pair_forces_range(b * BLOCK, min(n, (b + 1) * BLOCK), dt, xb, zb, vxb, vzb, omb,
                                   radius, free, nbr, nnbr, spring, cp, dom, acc_t[b])
+                if rolling:
+                    rolling_range(b * BLOCK, min(n, (b + 1) * BLOCK), dt, xb, zb, omb, radius,
+                                  free, nbr, nnbr, spring, wall_spring, cp, dom, acc_t[b])
             for b in prange(nblk):
                 gather_blocks(b * BLOCK, min(n, (b + 1) * BLOCK), acc_t, acc)
                 particle_range(b * BLOCK, min(n, (b + 1) * BLOCK), dt, t, fluid_now, step0 + step, ff,

@@ -70,7 +70,7 @@ def prepare_bed(cfg, out, threads=1):
 
 def _config_json(cfg):
     """The canonical JSON of a validated configuration (what its hash and checkpoints record)."""
-    return json.dumps(cfg, sort_keys=True)
+    return json.dumps(cfgmod.canonical(cfg), sort_keys=True)
 
 
 def _config_hash(cfg):
@@ -321,7 +321,7 @@ def config_sans_duration(cfg):
     """The configuration an extension must share with the run it extends (canonical JSON): all
     but fluid.duration and the output keys that do not change results (wall-clock intervals of
     checkpoints and progress lines, whether a restart is kept)."""
-    c = json.loads(json.dumps(cfg))
+    c = cfgmod.canonical(cfg)
     c["fluid"].pop("duration", None)
     for k in ("checkpoint_interval", "progress_interval", "restart"):
         c.get("output", {}).pop(k, None)

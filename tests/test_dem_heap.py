@@ -3,6 +3,10 @@
 Documented range: frictional discs without rolling resistance (μ = 0.55, Eq. 15) stand at a
 flank slope of 12°–28° (2D repose of sliding-friction discs is ~15–25°; ours measured 16–21°);
 frictionless discs (μ = 0) keep spreading (slope below 0.6× the frictional one, wider base).
+A 30° start compacts (the lattice is 1.2 D apart) to about 19° whatever the contact law, so the
+rolling-resistance test starts at 60°: there μ_r = 0 gives 16.5–18.3° (seeds 0–3, the same
+repose) and the EPSD2 moment with μ_r = 0.2 24–36° (mean 28°), 0.3 27–32°, 0.5 29–44°: about
+the repose of natural sand (30–34°) from μ_r ≈ 0.2 on (Ai et al. 2011 report the same rise).
 """
 import math
 
@@ -15,7 +19,7 @@ from sediment_stage.engine import DemSystem, Domain
 D = 0.004
 
 
-def _heap(mu, t_end=0.6, slope=30.0, seed=0):
+def _heap(mu, t_end=0.6, slope=30.0, seed=0, mu_r=0.0):
     rng = np.random.default_rng(seed)
     L = 100 * D
     xf = np.arange(0.5 * D, L, D)
@@ -34,7 +38,7 @@ def _heap(mu, t_end=0.6, slope=30.0, seed=0):
     z = np.r_[zf, zs]
     fixed = np.r_[np.ones(xf.size), np.zeros(len(xs))].astype(np.int8)
     d = np.r_[np.full(xf.size, D), D * rng.uniform(0.8, 1.0, len(xs))]
-    cp = config.contact_parameters(config.validate({"contact": {"friction": mu}}))
+    cp = config.contact_parameters(config.validate({"contact": {"friction": mu, "rolling_friction": mu_r}}))
     s = DemSystem(x, z, d, fixed, 2650.0, cp, Domain(0, L, -0.8 * D), 4.5e-6, gravity=9.81)
     s.advance(int(t_end / s.dt))
     free = s.free == 1
@@ -65,3 +69,11 @@ def test_heap_stands_with_friction_and_spreads_without():
     assert ke_f < 1e-15                         # at rest
     assert ang_0 < 0.6 * ang_f
     assert spread_0 > 1.1 * spread_f
+
+
+def test_heap_stands_steeper_with_rolling_resistance():
+    ang_r, _, ke_r = _heap(0.55, slope=60.0, mu_r=0.2)
+    ang_0, _, _ = _heap(0.55, slope=60.0)
+    assert 12.0 <= ang_0 <= 24.0
+    assert 22.0 <= ang_r <= 40.0 and ang_r > 1.3 * ang_0      # seed 0: 25.3° against 16.5°
+    assert ke_r < 1e-15
