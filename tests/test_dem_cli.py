@@ -96,16 +96,19 @@ def _kill_after_checkpoint(files, cfg, out, monkeypatch, at=4, fluid_override=No
     assert out.with_name(out.name + ".checkpoint.npz").exists()
 
 
-@pytest.mark.parametrize("dispersion", ["none", "langevin"])
-def test_resume_equals_uninterrupted(files, monkeypatch, dispersion):
+@pytest.mark.parametrize("dispersion, rolling", [("none", 0.0), ("langevin", 0.0), ("none", 0.2)])
+def test_resume_equals_uninterrupted(files, monkeypatch, dispersion, rolling):
     """With the random walk too: its normals are a hash of (seed, grain, step), and ζ is in the
-    checkpoint (engine.DemSystem.ff)."""
+    checkpoint (engine.DemSystem.ff); with rolling resistance, whose moments are in the
+    checkpoint's springs (engine.DemSystem.spring[..., 1])."""
     run_cfg = json.loads(json.dumps(RUN))
     run_cfg["fluid"]["turbulent_dispersion"] = {"model": dispersion}
+    run_cfg["contact"] = {"rolling_friction": rolling}
     cfg = config.validate(run_cfg)
-    ref = files / f"ref_{dispersion}.nc"
+    tag = f"{dispersion}_{rolling}"
+    ref = files / f"ref_{tag}.nc"
     runmod.run(cfg, files / "fluid.nc", files / "bed.nc", ref)
-    out = files / f"res_{dispersion}.nc"
+    out = files / f"res_{tag}.nc"
     _kill_after_checkpoint(files, cfg, out, monkeypatch)
     runmod.run(cfg, files / "fluid.nc", files / "bed.nc", out, resume=True)
     with netCDF4.Dataset(ref) as a, netCDF4.Dataset(out) as b:
