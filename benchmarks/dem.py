@@ -3,7 +3,8 @@
 Settled periodic beds of 5k and 20k grains (the 20k bed is the 5k bed tiled 4× along x, then
 relaxed) at Δt = 4.5e-6 s, default contact set, 1 and 2 threads, without and with fluid forcing
 (bilinear/linear-in-time sampling, bed-following exposure, drag + lift + added mass + buoyancy).
-Median of ≥ 3 runs; million particle-steps per CPU-second, CPU-seconds from ``time.process_time``
+The rolling moment's cost (``contact.rolling_friction`` 0.2 against 0, serial kernel, timed
+alternately) is a row of its own. Median of ≥ 3 runs; million particle-steps per CPU-second, CPU-seconds from ``time.process_time``
 (all threads of this process, so time-sharing with other jobs on a loaded machine does not count,
 and idle spinning of worker threads does); the wall-clock rate is reported next to it.
 Reference (issue 3, same machine class): LAMMPS true 2D 1.15e7, LIGGGHTS 5.1–7.6e6, Yade 1.6e6
@@ -57,12 +58,13 @@ def _tile(bed, k):
     return dict(x=x, z=z, fixed=fixed, L=np.array(k * L), z_bottom=bed["z_bottom"])
 
 
-def _system(bed, threads, fluid_on):
+def _system(bed, threads, fluid_on, rolling_friction=0.0):
     from sediment_stage import config
     from sediment_stage.bed import make_system
     from sediment_stage.engine import FluidParams
     L = float(bed["L"])
-    cfg = config.validate({"bed": {"x0": 0.0, "x1": L, "far_end": "periodic"}})
+    cfg = config.validate({"bed": {"x0": 0.0, "x1": L, "far_end": "periodic"},
+                           "contact": {"rolling_friction": rolling_friction}})
     fl = FluidParams(on=fluid_on, submerged=True, exposure="bed_following", lift_model="paper")
     s = make_system(cfg, bed["x"], bed["z"], bed["fixed"], float(bed["z_bottom"]),
                     threads=threads, fluid=fl, sections=[0.25 * L, 0.5 * L])
@@ -127,6 +129,28 @@ def measure_interleaved(bed, n_steps, repeats):
             for s, r in zip(systems, rates)]
 
 
+def measure_rolling(bed, n_steps, repeats, mu_r=0.2):
+    """Serial kernel without and with the rolling moment (contact.rolling_friction), timed
+    alternately in one process: the cost of the extra pass (kernels.rolling_range)."""
+    from sediment_stage._jit import set_threads
+    set_threads(1)
+    systems = []
+    for m in (0.0, mu_r):
+        s = _system(bed, 1, False, rolling_friction=m)
+        s.advance(200)
+        systems.append(s)
+    rates = ([], [])
+    for _ in range(repeats):
+        for k, s in enumerate(systems):
+            c = time.process_time()
+            s.advance(n_steps)
+            rates[k].append(s.n * n_steps / (time.process_time() - c) / 1e6)
+    return [dict(n_particles=int(s.n), threads=1, fluid=False, n_steps=n_steps, kernel="serial",
+                 interleaved=True, rolling_friction=m, repeats=repeats,
+                 mpsteps_per_cpu_s=statistics.median(r), all_runs=r)
+            for s, m, r in zip(systems, (0.0, mu_r), rates)]
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(prog="python -m benchmarks dem")
     p.add_argument("--quick", action="store_true", help="smoke: 1k bed, few steps")
@@ -167,6 +191,16 @@ def main(argv=None):
         print(f"{label}: prange kernel on 1 thread {par['mpsteps_per_cpu_s']:.2f} M/CPU-s vs "
               f"serial {ser['mpsteps_per_cpu_s']:.2f} (interleaved): "
               f"{100 * overhead[label]:+.1f} % CPU per particle-step", flush=True)
+    # the rolling moment's cost (its own pass over the contacts), on the first bed
+    label, bed, n = sizes[0]
+    off, on = measure_rolling(bed, n, max(a.repeats, 5))
+    for r in (off, on):
+        r["bed"] = label
+        rows.append(r)
+    rolling_cost = off["mpsteps_per_cpu_s"] / on["mpsteps_per_cpu_s"] - 1.0
+    print(f"{label}: rolling resistance mu_r = {on['rolling_friction']} {on['mpsteps_per_cpu_s']:.2f} "
+          f"M/CPU-s vs off {off['mpsteps_per_cpu_s']:.2f} (serial, interleaved): "
+          f"{100 * rolling_cost:+.1f} % CPU per particle-step", flush=True)
     speedup = {}
     for label, _, _ in sizes:
         one = [r for r in rows if r["bed"] == label and r["threads"] == 1 and not r["fluid"]
@@ -193,6 +227,7 @@ def main(argv=None):
            and r.get("kernel") == "serial"][0]
     out.write_text(json.dumps(dict(rows=rows, speedup_2t=speedup, dt=4.5e-6,
                                    parallel_region_overhead_1t=overhead,
+                                   rolling_resistance_cost_1t=rolling_cost,
                                    load_average=dict(start=load_start, end=load_end,
                                                      cpus=os.cpu_count()),
                                    threading_layer=numba.threading_layer()
