@@ -153,12 +153,12 @@ class DemSystem:
         # unsigned: numba emits no negative-index wraparound for the gathers through it
         self.nbr = np.zeros((n, max_neighbours), np.uint32)
         self.nnbr = np.zeros(n, np.int32)
-        # per contact: [..., 0] tangential spring (Eq. 13), [..., 1] rolling moment on the row's grain
-        self.spring = np.zeros((n, max_neighbours, 2))
+        # per contact: [:, k] tangential spring (Eq. 13), [:, M + k] rolling moment on the row's grain
+        self.spring = np.zeros((n, 2 * max_neighbours))
         # half table (each pair once; a full table only from older checkpoints)
         self.half_list = False
         self.acc = np.zeros((n, 5))         # half table: scattered pair sums (zero between substeps)
-        self.wall_spring = np.zeros((n, 3, 2))
+        self.wall_spring = np.zeros((n, 6))  # [:, w] tangential, [:, 3 + w] rolling, per wall
         self.xref, self.zref = self.x.copy(), self.z.copy()
         # bed-surface columns of width D over the domain
         x0 = domain.x_left
@@ -235,6 +235,16 @@ class DemSystem:
                          max(1, int(fl.update_interval)) * self.dt], dtype=np.float64)
 
     @property
+    def _roll(self):
+        """The kernels' rolling switch: None compiles the loop without the moment's pass."""
+        return self.cp if self.cp[8] > 0.0 else None
+
+    @property
+    def rolling_moment(self):
+        """View of the rolling moments [N m] on each row's grain, per Verlet slot (kernels.rolling_range)."""
+        return self.spring[:, self.nbr.shape[1]:]
+
+    @property
     def _serial(self):
         return self.threads == 1 and not self.force_parallel
 
@@ -275,13 +285,13 @@ class DemSystem:
            self.err_code, self.err_val, self.hb, self.status)
         self._match_table()
         if self._serial:
-            kernels.advance_serial(*args, self.serial_passes, self.acc)
+            kernels.advance_serial(*args, self.serial_passes, self.acc, self._roll)
         else:
             # one contiguous block per thread, each with its own pair-sum accumulator
             nblk = max(self.threads, 1)
             if getattr(self, "_acc_t", None) is None or self._acc_t.shape[0] != nblk:
                 self._acc_t = np.zeros((nblk, self.n, 5))
-            kernels.advance_parallel(*args, self.acc, self._acc_t)
+            kernels.advance_parallel(*args, self.acc, self._acc_t, self._roll)
         done = int(self.status[0])
         self.step += done
         self.diag_steps += done
@@ -392,17 +402,18 @@ class DemSystem:
                 if ov > 0:
                     # full table: a grain pair appears in both rows
                     w = 0.5 if (self.free[j] and not self.half_list) else 1.0
-                    e += w * (0.5 * kn * ov ** 2 + 0.5 * ks * self.spring[i, k, 0] ** 2)
+                    e += w * (0.5 * kn * ov ** 2 + 0.5 * ks * self.spring[i, k] ** 2)
                     if self.contact.mu_r > 0:
                         rr = self.radius[i] * self.radius[j] / (self.radius[i] + self.radius[j])
-                        e += w * 0.5 * self.spring[i, k, 1] ** 2 / (ks * rr * rr)
+                        e += w * 0.5 * self.rolling_moment[i, k] ** 2 / (ks * rr * rr)
             if not self.free0[i]:
                 continue
             r = self.radius[i]
-            for ov, (s, mr) in ((self.domain.x_left - (self.x[i] - r), self.wall_spring[i, 0]),
-                                (self.domain.z_bottom - (self.z[i] - r), self.wall_spring[i, 1]),
-                                ((self.x[i] + r) - self.domain.x_right if not self.domain.periodic
-                                 else -1.0, self.wall_spring[i, 2])):
+            ws = self.wall_spring[i]
+            for ov, s, mr in ((self.domain.x_left - (self.x[i] - r), ws[0], ws[3]),
+                              (self.domain.z_bottom - (self.z[i] - r), ws[1], ws[4]),
+                              ((self.x[i] + r) - self.domain.x_right if not self.domain.periodic
+                               else -1.0, ws[2], ws[5])):
                 if ov > 0:
                     e += 0.5 * kn * ov ** 2 + 0.5 * ks * s ** 2
                     if self.contact.mu_r > 0:
@@ -435,9 +446,10 @@ class DemSystem:
         for k in self.STATE:
             if k in ("free", "frozen", "slow") and k not in st:
                 continue                    # a checkpoint from before the freeze shortcut
-            if k in ("spring", "wall_spring") and np.ndim(st[k]) == 2:
-                getattr(self, k)[..., 0] = st[k]    # from before the rolling moment
-                getattr(self, k)[..., 1] = 0.0
+            if k in ("spring", "wall_spring") and np.shape(st[k])[1] * 2 == getattr(self, k).shape[1]:
+                a = getattr(self, k)                # from before the rolling moment
+                a[:, :a.shape[1] // 2] = st[k]
+                a[:, a.shape[1] // 2:] = 0.0
                 continue
             if k == "ff" and np.shape(st[k])[1] == 2:   # from before the dispersion's ζ
                 self.ff[:, :2] = st[k]

@@ -28,10 +28,6 @@ the velocity of a surface point at offset r is ``omega * (-r_z, r_x)``. Torque �
 
 Parameter arrays (all float64, unpacked into named locals at the top of ``particle_range``):
   cp  contact: kn, ks, cn_gg, cs_gg, cn_gw, cs_gw, mu, clip_tension (0/1), mu_r (rolling, 0 off)
-
-History per contact: ``spring[i, k, 0]`` the tangential displacement (Eq. 13), ``spring[i, k, 1]``
-the rolling-resistance moment on grain i (``rolling_torque``; zero while μ_r = 0); ``wall_spring``
-the same per wall slot.
   dom domain: x_left, x_right, z_bottom, periodic (0/1), period, skin, cell_size
   fp  fluid: on (0/1), rho_f, nu, A2, C_L, lift_model (0 none, 1 paper, 2 vorticity),
       drag_law (0 paper, 1 schiller_naumann), velocity_scale, exposure (0 none, 1 bed_following),
@@ -40,6 +36,12 @@ the same per wall slot.
       log law (m), dispersion seed, fluid-update interval (s)
   ff  held fluid force per grain (fx, fz) and the grain's normalised vertical fluctuation ζ
   hb  health bounds: max_overlap (m), max_speed (m/s)
+
+History per contact: ``spring[i, k]`` the tangential displacement (Eq. 13) of row i's k-th pair and
+``spring[i, M + k]`` (M = ``nbr.shape[1]``) the rolling-resistance moment on grain i
+(``rolling_torque``; zero while μ_r = 0); ``wall_spring[i, w]`` and ``wall_spring[i, 3 + w]`` the same
+per wall slot. The moments sit after the tangential springs, not beside them, so the default path
+reads the memory it read before they existed (interleaved beside them, it ran 30 % slower).
 """
 import math
 
@@ -444,7 +446,7 @@ def particle_range(i0, i1, dt, t, fluid_now, gstep, ff, xr, zr, vxr, vzr, omr, x
                 rs = ri + rj
                 d2 = dx * dx + dz * dz
                 if d2 >= rs * rs:
-                    spring[i, k, 0] = 0.0
+                    spring[i, k] = 0.0
                     continue
                 dist = math.sqrt(d2)
                 inv = 1.0 / dist
@@ -460,9 +462,9 @@ def particle_range(i0, i1, dt, t, fluid_now, gstep, ff, xr, zr, vxr, vzr, omr, x
                     cs = cs_gw
                 wsum = omi * ri + omr[j] * rj
                 cfx, cfz, ft, s, fel = contact_force(nx, nz, ov, vxr[j] - vxi, vzr[j] - vzi,
-                                                     wsum, spring[i, k, 0], kn, ks, cn, cs, mu,
+                                                     wsum, spring[i, k], kn, ks, cn, cs, mu,
                                                      clip, dt)
-                spring[i, k, 0] = s
+                spring[i, k] = s
                 fx += cfx
                 fz += cfz
                 tq += ri * ft
@@ -495,44 +497,41 @@ def particle_range(i0, i1, dt, t, fluid_now, gstep, ff, xr, zr, vxr, vzr, omr, x
         wsum = omi * ri
         ov = x_left - (xi - ri)
         if ov > 0.0 and periodic == 0:
-            cfx, cfz, ft, s, fel = contact_force(-1.0, 0.0, ov, -vxi, -vzi, wsum,
-                                                 wall_spring[i, 0, 0],
+            cfx, cfz, ft, s, fel = contact_force(-1.0, 0.0, ov, -vxi, -vzi, wsum, wall_spring[i, 0],
                                                  kn, ks, cn_gw, cs_gw, mu, clip, dt)
-            wall_spring[i, 0, 0] = s
+            wall_spring[i, 0] = s
             fx += cfx
             fz += cfz
             tq += ri * ft
             nc += 1
             ovmax = max(ovmax, ov)
         else:
-            wall_spring[i, 0, 0] = 0.0
+            wall_spring[i, 0] = 0.0
         ov = z_bottom - (zi - ri)
         if ov > 0.0:
-            cfx, cfz, ft, s, fel = contact_force(0.0, -1.0, ov, -vxi, -vzi, wsum,
-                                                 wall_spring[i, 1, 0],
+            cfx, cfz, ft, s, fel = contact_force(0.0, -1.0, ov, -vxi, -vzi, wsum, wall_spring[i, 1],
                                                  kn, ks, cn_gw, cs_gw, mu, clip, dt)
-            wall_spring[i, 1, 0] = s
+            wall_spring[i, 1] = s
             fx += cfx
             fz += cfz
             tq += ri * ft
             nc += 1
             ovmax = max(ovmax, ov)
         else:
-            wall_spring[i, 1, 0] = 0.0
+            wall_spring[i, 1] = 0.0
         if periodic == 0:
             ov = (xi + ri) - x_right
             if ov > 0.0:
-                cfx, cfz, ft, s, fel = contact_force(1.0, 0.0, ov, -vxi, -vzi, wsum,
-                                                 wall_spring[i, 2, 0],
-                                                 kn, ks, cn_gw, cs_gw, mu, clip, dt)
-                wall_spring[i, 2, 0] = s
+                cfx, cfz, ft, s, fel = contact_force(1.0, 0.0, ov, -vxi, -vzi, wsum, wall_spring[i, 2],
+                                                     kn, ks, cn_gw, cs_gw, mu, clip, dt)
+                wall_spring[i, 2] = s
                 fx += cfx
                 fz += cfz
                 tq += ri * ft
                 nc += 1
                 ovmax = max(ovmax, ov)
             else:
-                wall_spring[i, 2, 0] = 0.0
+                wall_spring[i, 2] = 0.0
         # gravity with buoyancy (net weight, Eq. 20) and fluid forces (Eqs. 19–20)
         fz -= weight[i]
         zsurf = 0.0
@@ -671,7 +670,7 @@ def pair_forces_range(i0, i1, dt, xr, zr, vxr, vzr, omr, radius, free, nbr, nnbr
             rs = ri + rj
             d2 = dx * dx + dz * dz
             if d2 >= rs * rs:
-                spring[i, k, 0] = 0.0
+                spring[i, k] = 0.0
                 continue
             dist = math.sqrt(d2)
             inv = 1.0 / dist
@@ -686,8 +685,8 @@ def pair_forces_range(i0, i1, dt, xr, zr, vxr, vzr, omr, radius, free, nbr, nnbr
                 cs = cs_gw
             wsum = omi * ri + omr[j] * rj
             cfx, cfz, ft, sp, fel = contact_force(nx, nz, ov, vxr[j] - vxi, vzr[j] - vzi, wsum,
-                                                  spring[i, k, 0], kn, ks, cn, cs, mu, clip, dt)
-            spring[i, k, 0] = sp
+                                                  spring[i, k], kn, ks, cn, cs, mu, clip, dt)
+            spring[i, k] = sp
             fx += cfx
             fz += cfz
             tq += ri * ft
@@ -745,6 +744,7 @@ def rolling_range(i0, i1, dt, xr, zr, omr, radius, free, nbr, nnbr, spring, wall
     kn = cp[0]
     ks = cp[1]
     mur = cp[8]
+    roff = nbr.shape[1]                  # the rolling moments' columns follow the tangential ones
     x_left = dom[0]
     x_right = dom[1]
     z_bottom = dom[2]
@@ -771,12 +771,12 @@ def rolling_range(i0, i1, dt, xr, zr, omr, radius, free, nbr, nnbr, spring, wall
             rs = ri + rj
             d2 = dx * dx + dz * dz
             if d2 >= rs * rs:
-                spring[i, k, 1] = 0.0
+                spring[i, roff + k] = 0.0
                 continue
             rr = ri * rj / rs
-            m = rolling_torque(spring[i, k, 1], omi - omr[j], ks * rr * rr,
+            m = rolling_torque(spring[i, roff + k], omi - omr[j], ks * rr * rr,
                                mur * rr * kn * (rs - math.sqrt(d2)), dt)
-            spring[i, k, 1] = m
+            spring[i, roff + k] = m
             accb[i, 2] += m
             accb[j, 2] -= m
         if free[i] == 0:
@@ -790,11 +790,11 @@ def rolling_range(i0, i1, dt, xr, zr, omr, radius, free, nbr, nnbr, spring, wall
             else:
                 ov = (xi + ri) - x_right if periodic == 0 else -1.0
             if ov > 0.0:
-                m = rolling_torque(wall_spring[i, w, 1], omi, kr, mur * ri * kn * ov, dt)
-                wall_spring[i, w, 1] = m
+                m = rolling_torque(wall_spring[i, 3 + w], omi, kr, mur * ri * kn * ov, dt)
+                wall_spring[i, 3 + w] = m
                 accb[i, 2] += m
             else:
-                wall_spring[i, w, 1] = 0.0
+                wall_spring[i, 3 + w] = 0.0
 
 
 # ---------------------------------------------------------------------------------------------
@@ -905,18 +905,18 @@ def neighbours_of(i, x, z, radius, free, dom, start, idx, cell_of, ncx, ncz,
                     found = False
                     for q in range(old_nnbr[i]):
                         if old_nbr[i, q] == j:
-                            sp = old_spring[i, q, 0]
-                            sr = old_spring[i, q, 1]
+                            sp = old_spring[i, q]
+                            sr = old_spring[i, maxn + q]
                             found = True
                             break
                     if not found:
                         for q in range(old_nnbr[j]):
                             if old_nbr[j, q] == i:
-                                sp = old_spring[j, q, 0]
-                                sr = -old_spring[j, q, 1]   # the moment on j is minus i's
+                                sp = old_spring[j, q]
+                                sr = -old_spring[j, maxn + q]   # the moment on j is minus i's
                                 break
-                    spring[i, cnt, 0] = sp
-                    spring[i, cnt, 1] = sr
+                    spring[i, cnt] = sp
+                    spring[i, maxn + cnt] = sr
                     cnt += 1
     nnbr[i] = cnt
 
@@ -1063,16 +1063,17 @@ def advance_serial(n_steps, step0, n_fluid, ff, dt, t0, x, z, vx, vz, om, xb, zb
                    nbr, nnbr, spring, wall_spring, xref, zref, disp2,
                    cp, dom, fp, u0, w0, u1, w1, zs, col_x0, col_dx, phi, moving,
                    sections, flux_acc, rate_acc, ke_acc, maxov, ncont, err_code, err_val, hb,
-                   status, half, acc):
+                   status, half, acc, roll=None):
     """Run n_steps substeps; status = [steps done, rebuilds, bad particle or -1].
 
     ``half``: 0 full Verlet table (gather form); 1 half table (each pair once, Newton's third law
     scattered through ``acc``, zero between substeps) in one fused pass; 2 half table in two
     passes, pair forces into ``acc`` then the update (fewer memory streams per loop: faster once
-    the state outgrows L2). With μ_r > 0 the rolling moments go into ``acc`` before the update
-    (both half-table layouts read it there)."""
+    the state outgrows L2). ``roll``: None (μ_r = 0; numba prunes the branch at compile time, so
+    the default path compiles to the loop without it: a live branch, never taken, made it 35 %
+    slower), else any array: the rolling moments go into ``acc`` before the update (both
+    half-table layouts read it there)."""
     n = x.size
-    rolling = cp[8] > 0.0
     lim2 = (0.5 * dom[5]) ** 2
     done = 0
     bad = -1
@@ -1084,7 +1085,7 @@ def advance_serial(n_steps, step0, n_fluid, ff, dt, t0, x, z, vx, vz, om, xb, zb
             if half == 2:
                 pair_forces_range(0, n, dt, x, z, vx, vz, om, radius, free, nbr, nnbr, spring,
                                   cp, dom, acc)
-            if rolling:
+            if roll is not None:
                 rolling_range(0, n, dt, x, z, om, radius, free, nbr, nnbr, spring, wall_spring,
                               cp, dom, acc)
             bad, need = particle_range(0, n, dt, t, fluid_now, step0 + step, ff,
@@ -1098,7 +1099,7 @@ def advance_serial(n_steps, step0, n_fluid, ff, dt, t0, x, z, vx, vz, om, xb, zb
             if half == 2:
                 pair_forces_range(0, n, dt, xb, zb, vxb, vzb, omb, radius, free, nbr, nnbr, spring,
                                   cp, dom, acc)
-            if rolling:
+            if roll is not None:
                 rolling_range(0, n, dt, xb, zb, omb, radius, free, nbr, nnbr, spring, wall_spring,
                               cp, dom, acc)
             bad, need = particle_range(0, n, dt, t, fluid_now, step0 + step, ff,
@@ -1139,13 +1140,12 @@ def advance_parallel(n_steps, step0, n_fluid, ff, dt, t0, x, z, vx, vz, om, xb, 
                      nbr, nnbr, spring, wall_spring, xref, zref, disp2,
                      cp, dom, fp, u0, w0, u1, w1, zs, col_x0, col_dx, phi, moving,
                      sections, flux_acc, rate_acc, ke_acc, maxov, ncont, err_code, err_val, hb,
-                     status, acc, acc_t):
+                     status, acc, acc_t, roll=None):
     """Same as advance_serial on the same half table, with two prange passes per substep over
     one contiguous block per thread (``acc_t.shape[0]`` blocks): pair forces of the block's rows
     into the block's own accumulator ``acc_t[b]`` (no races, no allocation), then each block
     gathers its grains' sums and runs the update (walls, fluid, integration, diagnostics)."""
     n = x.size
-    rolling = cp[8] > 0.0
     nblk = acc_t.shape[0]
     BLOCK = (n + nblk - 1) // nblk
     lim2 = (0.5 * dom[5]) ** 2
@@ -1159,7 +1159,7 @@ def advance_parallel(n_steps, step0, n_fluid, ff, dt, t0, x, z, vx, vz, om, xb, 
             for b in prange(nblk):
                 pair_forces_range(b * BLOCK, min(n, (b + 1) * BLOCK), dt, x, z, vx, vz, om,
                                   radius, free, nbr, nnbr, spring, cp, dom, acc_t[b])
-                if rolling:
+                if roll is not None:
                     rolling_range(b * BLOCK, min(n, (b + 1) * BLOCK), dt, x, z, om, radius, free,
                                   nbr, nnbr, spring, wall_spring, cp, dom, acc_t[b])
             for b in prange(nblk):
@@ -1175,7 +1175,7 @@ def advance_parallel(n_steps, step0, n_fluid, ff, dt, t0, x, z, vx, vz, om, xb, 
             for b in prange(nblk):
                 pair_forces_range(b * BLOCK, min(n, (b + 1) * BLOCK), dt, xb, zb, vxb, vzb, omb,
                                   radius, free, nbr, nnbr, spring, cp, dom, acc_t[b])
-                if rolling:
+                if roll is not None:
                     rolling_range(b * BLOCK, min(n, (b + 1) * BLOCK), dt, xb, zb, omb, radius,
                                   free, nbr, nnbr, spring, wall_spring, cp, dom, acc_t[b])
             for b in prange(nblk):

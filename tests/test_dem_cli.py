@@ -100,7 +100,7 @@ def _kill_after_checkpoint(files, cfg, out, monkeypatch, at=4, fluid_override=No
 def test_resume_equals_uninterrupted(files, monkeypatch, dispersion, rolling):
     """With the random walk too: its normals are a hash of (seed, grain, step), and ζ is in the
     checkpoint (engine.DemSystem.ff); with rolling resistance, whose moments are in the
-    checkpoint's springs (engine.DemSystem.spring[..., 1])."""
+    checkpoint's springs (engine.DemSystem.rolling_moment)."""
     run_cfg = json.loads(json.dumps(RUN))
     run_cfg["fluid"]["turbulent_dispersion"] = {"model": dispersion}
     run_cfg["contact"] = {"rolling_friction": rolling}

@@ -86,14 +86,14 @@ def test_rolling_moments_two_threads_equal_one():
     x, z, fixed, zb = initial_packing(cfg)
     s = make_system(cfg, x, z, fixed, zb, threads=1)
     s.advance(15000)
-    assert np.count_nonzero(s.spring[..., 1]) > 40      # the resistance acts in the bed
+    assert np.count_nonzero(s.rolling_moment) > 40      # the resistance acts in the bed
     st = s.state_dict()
     out = []
     for th in (1, 2):
         s2 = make_system(cfg, x, z, fixed, zb, threads=th)
         s2.load_state(st)
         s2.advance(3000)
-        out.append((np.r_[s2.x, s2.z, s2.vx, s2.vz, s2.om], s2.spring[..., 1].ravel()))
+        out.append((np.r_[s2.x, s2.z, s2.vx, s2.vz, s2.om], s2.rolling_moment.ravel()))
     for a, b in zip(*out):
         assert np.max(np.abs(a - b)) <= 1e-10 * np.abs(a).max()
 
@@ -104,12 +104,13 @@ def test_checkpoint_from_before_the_rolling_moment_loads():
     s = make_system(cfg, x, z, fixed, zb)
     s.advance(500)
     st = s.state_dict()
-    st["spring"] = st["spring"][..., 0].copy()          # the layout of older checkpoints
-    st["wall_spring"] = st["wall_spring"][..., 0].copy()
+    m = s.nbr.shape[1]
+    st["spring"] = st["spring"][:, :m].copy()            # the layout of older checkpoints
+    st["wall_spring"] = st["wall_spring"][:, :3].copy()
     s2 = make_system(cfg, x, z, fixed, zb)
     s2.load_state(st)
-    assert np.array_equal(s2.spring[..., 0], s.spring[..., 0])
-    assert not s2.spring[..., 1].any() and not s2.wall_spring[..., 1].any()
+    assert np.array_equal(s2.spring[:, :m], s.spring[:, :m])
+    assert not s2.rolling_moment.any() and not s2.wall_spring[:, 3:].any()
 
 
 def test_wall_rolling_mode_is_the_largest_eigenvalue():
