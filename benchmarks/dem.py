@@ -107,6 +107,18 @@ def measure(bed, threads, fluid_on, n_steps, repeats, force_parallel=False):
                 mean_neighbours=float(np.mean(s.nnbr[s.free == 1])))
 
 
+def _interleave(systems, n_steps, repeats):
+    """Million particle-steps per CPU-second of each system, timed alternately (a shared load
+    hits all of them alike): one list of ``repeats`` rates per system."""
+    rates = tuple([] for _ in systems)
+    for _ in range(repeats):
+        for k, s in enumerate(systems):
+            c = time.process_time()
+            s.advance(n_steps)
+            rates[k].append(s.n * n_steps / (time.process_time() - c) / 1e6)
+    return rates
+
+
 def measure_interleaved(bed, n_steps, repeats):
     """Serial kernel and prange kernel on 1 thread, timed alternately (a shared load hits both)."""
     from sediment_stage._jit import set_threads
@@ -117,12 +129,7 @@ def measure_interleaved(bed, n_steps, repeats):
         s.force_parallel = fp
         s.advance(200)
         systems.append(s)
-    rates = ([], [])
-    for _ in range(repeats):
-        for k, s in enumerate(systems):
-            c = time.process_time()
-            s.advance(n_steps)
-            rates[k].append(s.n * n_steps / (time.process_time() - c) / 1e6)
+    rates = _interleave(systems, n_steps, repeats)
     return [dict(n_particles=int(s.n), threads=1, fluid=False, n_steps=n_steps,
                  kernel="parallel" if s.force_parallel else "serial", interleaved=True,
                  repeats=repeats, mpsteps_per_cpu_s=statistics.median(r), all_runs=r)
@@ -139,12 +146,7 @@ def measure_rolling(bed, n_steps, repeats, mu_r=0.2):
         s = _system(bed, 1, False, rolling_friction=m)
         s.advance(200)
         systems.append(s)
-    rates = ([], [])
-    for _ in range(repeats):
-        for k, s in enumerate(systems):
-            c = time.process_time()
-            s.advance(n_steps)
-            rates[k].append(s.n * n_steps / (time.process_time() - c) / 1e6)
+    rates = _interleave(systems, n_steps, repeats)
     return [dict(n_particles=int(s.n), threads=1, fluid=False, n_steps=n_steps, kernel="serial",
                  interleaved=True, rolling_friction=m, repeats=repeats,
                  mpsteps_per_cpu_s=statistics.median(r), all_runs=r)
