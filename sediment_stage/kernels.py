@@ -40,8 +40,9 @@ Parameter arrays (all float64, unpacked into named locals at the top of ``partic
 History per contact: ``spring[i, k]`` the tangential displacement (Eq. 13) of row i's k-th pair and
 ``spring[i, M + k]`` (M = ``nbr.shape[1]``) the rolling-resistance moment on grain i
 (``rolling_torque``; zero while μ_r = 0); ``wall_spring[i, w]`` and ``wall_spring[i, 3 + w]`` the same
-per wall slot. The moments sit after the tangential springs, not beside them, so the default path
-reads the memory it read before they existed (interleaved beside them, it ran 30 % slower).
+per wall slot. The moments sit after the tangential springs, not beside them, so each row's
+tangential springs stay contiguous as before (the 35 % slowdown once seen with the moment came from a
+live branch in ``advance_*``, not from this layout: see ``advance_serial``'s ``roll``).
 """
 import math
 
