@@ -138,7 +138,8 @@ def measure_interleaved(bed, n_steps, repeats):
 
 def measure_rolling(bed, n_steps, repeats, mu_r=0.2):
     """Serial kernel without and with the rolling moment (contact.rolling_friction), timed
-    alternately in one process: the cost of the extra pass (kernels.rolling_range)."""
+    alternately in one process: the cost of the moment (kernels.rolling_torque in the pair pass,
+    kernels.rolling_walls_range for the walls)."""
     from sediment_stage._jit import set_threads
     set_threads(1)
     systems = []
@@ -193,7 +194,7 @@ def main(argv=None):
         print(f"{label}: prange kernel on 1 thread {par['mpsteps_per_cpu_s']:.2f} M/CPU-s vs "
               f"serial {ser['mpsteps_per_cpu_s']:.2f} (interleaved): "
               f"{100 * overhead[label]:+.1f} % CPU per particle-step", flush=True)
-    # the rolling moment's cost (its own pass over the contacts), on the first bed
+    # the rolling moment's cost (in the pair pass, plus a pass over the walls), on the first bed
     label, bed, n = sizes[0]
     off, on = measure_rolling(bed, n, max(a.repeats, 5))
     for r in (off, on):

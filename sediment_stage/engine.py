@@ -241,7 +241,7 @@ class DemSystem:
 
     @property
     def rolling_moment(self):
-        """View of the rolling moments [N m] on each row's grain, per Verlet slot (kernels.rolling_range)."""
+        """View of the rolling moments [N m] on each row's grain, per Verlet slot (kernels.pair_forces_range)."""
         return self.spring[:, self.nbr.shape[1]:]
 
     @property
@@ -285,6 +285,10 @@ class DemSystem:
            self.err_code, self.err_val, self.hb, self.status)
         self._match_table()
         if self._serial:
+            if self._roll is not None and self.serial_passes != 2:
+                raise ValueError(f"serial_passes = {self.serial_passes} with rolling resistance "
+                                 f"(mu_r = {self.cp[8]}): the moments are added in the pair pass, "
+                                 f"allowed: serial_passes = 2")
             kernels.advance_serial(*args, self.serial_passes, self.acc, self._roll)
         else:
             # one contiguous block per thread, each with its own pair-sum accumulator

@@ -628,10 +628,15 @@ def particle_range(i0, i1, dt, t, fluid_now, gstep, ff, xr, zr, vxr, vzr, omr, x
 
 @njit(**JIT_INNER)
 def pair_forces_range(i0, i1, dt, xr, zr, vxr, vzr, omr, radius, free, nbr, nnbr, spring, cp,
-                      dom, accb):
-    """Half-table pair forces of rows i0..i1 (parallel path, first pass of a substep): each pair
+                      dom, accb, roll=None):
+    """Half-table pair forces of rows i0..i1 (first pass of a substep, serial and parallel): each pair
     once, both partners' sums (Newton's third law) added into this block's own accumulator
-    ``accb`` (fx, fz, torque, max overlap, contacts), so blocks never write the same memory."""
+    ``accb`` (fx, fz, torque, max overlap, contacts), so blocks never write the same memory.
+
+    ``roll``: None (μ_r = 0: numba prunes the branches at compile time, so the default path is
+    the arithmetic without them, bit for bit), else any array: each touching pair's
+    rolling-resistance moment (``rolling_torque``, stored at ``spring[i, M + k]``) is added in the
+    same loop, +M on i and −M on j; the walls' moments are ``rolling_walls_range``."""
     kn = cp[0]
     ks = cp[1]
     cn_gg = cp[2]
@@ -643,6 +648,8 @@ def pair_forces_range(i0, i1, dt, xr, zr, vxr, vzr, omr, radius, free, nbr, nnbr
     periodic = int(dom[3])
     period = dom[4]
     half_period = 0.5 * period
+    mur = cp[8]
+    roff = nbr.shape[1]                  # the rolling moments' columns follow the tangential ones
     for i_signed in range(i0, i1):
         i = np.uint64(i_signed)
         xi = xr[i]
@@ -672,6 +679,8 @@ def pair_forces_range(i0, i1, dt, xr, zr, vxr, vzr, omr, radius, free, nbr, nnbr
             d2 = dx * dx + dz * dz
             if d2 >= rs * rs:
                 spring[i, k] = 0.0
+                if roll is not None:
+                    spring[i, roff + k] = 0.0
                 continue
             dist = math.sqrt(d2)
             inv = 1.0 / dist
@@ -697,6 +706,13 @@ def pair_forces_range(i0, i1, dt, xr, zr, vxr, vzr, omr, radius, free, nbr, nnbr
             accb[j, 0] -= cfx
             accb[j, 1] -= cfz
             accb[j, 2] += rj * ft
+            if roll is not None:
+                rr = ri * rj / rs
+                m = rolling_torque(spring[i, roff + k], omi - omr[j], ks * rr * rr,
+                                   mur * rr * kn * ov, dt)
+                spring[i, roff + k] = m
+                tq += m
+                accb[j, 2] -= m
             accb[j, 4] += 1.0
             if ov > accb[j, 3]:
                 accb[j, 3] = ov
@@ -734,54 +750,25 @@ def gather_blocks(i0, i1, acc_t, acc):
 
 
 @njit(**JIT_INNER)
-def rolling_range(i0, i1, dt, xr, zr, omr, radius, free, nbr, nnbr, spring, wall_spring, cp, dom,
-                  accb):
-    """Rolling-resistance moments of rows i0..i1 (``rolling_torque``), run only when μ_r > 0 and
-    as a pass of its own, so that the default path compiles to the arithmetic without it (inline,
-    the branch changed LLVM's contractions and so the default run's bits): each pair of
-    the half table once, +M on i and −M on j into ``accb``'s torque column, and each free
-    grain's wall contacts (the slots of ``particle_range``). Separated pairs and walls drop
-    their moment."""
+def rolling_walls_range(i0, i1, dt, xr, zr, omr, radius, free, wall_spring, cp, dom, accb):
+    """Rolling-resistance moments (``rolling_torque``) of the free grains i0..i1 against the walls
+    (the wall slots of ``particle_range``), into ``accb``'s torque column; run only when μ_r > 0
+    (the pairs' moments are in ``pair_forces_range``). A wall left drops its moment."""
     kn = cp[0]
     ks = cp[1]
     mur = cp[8]
-    roff = nbr.shape[1]                  # the rolling moments' columns follow the tangential ones
     x_left = dom[0]
     x_right = dom[1]
     z_bottom = dom[2]
     periodic = int(dom[3])
-    period = dom[4]
-    half_period = 0.5 * period
     for i_signed in range(i0, i1):
         i = np.uint64(i_signed)
+        if free[i] == 0:
+            continue
         xi = xr[i]
         zi = zr[i]
         omi = omr[i]
         ri = radius[i]
-        for k_signed in range(nnbr[i]):
-            k = np.uint64(k_signed)
-            j = nbr[i, k]
-            dx = xr[j] - xi
-            if periodic != 0:
-                if dx > half_period:
-                    dx -= period
-                elif dx < -half_period:
-                    dx += period
-            dz = zr[j] - zi
-            rj = radius[j]
-            rs = ri + rj
-            d2 = dx * dx + dz * dz
-            if d2 >= rs * rs:
-                spring[i, roff + k] = 0.0
-                continue
-            rr = ri * rj / rs
-            m = rolling_torque(spring[i, roff + k], omi - omr[j], ks * rr * rr,
-                               mur * rr * kn * (rs - math.sqrt(d2)), dt)
-            spring[i, roff + k] = m
-            accb[i, 2] += m
-            accb[j, 2] -= m
-        if free[i] == 0:
-            continue
         kr = ks * ri * ri
         for w in range(3):
             if w == 0:
@@ -1072,8 +1059,9 @@ def advance_serial(n_steps, step0, n_fluid, ff, dt, t0, x, z, vx, vz, om, xb, zb
     passes, pair forces into ``acc`` then the update (fewer memory streams per loop: faster once
     the state outgrows L2). ``roll``: None (μ_r = 0; numba prunes the branch at compile time, so
     the default path compiles to the loop without it: a live branch, never taken, made it 35 %
-    slower), else any array: the rolling moments go into ``acc`` before the update (both
-    half-table layouts read it there)."""
+    slower), else any array: the pairs' rolling moments are added in the pair pass (``half`` 2
+    only; the engine refuses the others) and the walls' in ``rolling_walls_range``, both into
+    ``acc`` before the update."""
     n = x.size
     lim2 = (0.5 * dom[5]) ** 2
     done = 0
@@ -1085,10 +1073,9 @@ def advance_serial(n_steps, step0, n_fluid, ff, dt, t0, x, z, vx, vz, om, xb, zb
         if step % 2 == 0:
             if half == 2:
                 pair_forces_range(0, n, dt, x, z, vx, vz, om, radius, free, nbr, nnbr, spring,
-                                  cp, dom, acc)
+                                  cp, dom, acc, roll)
             if roll is not None:
-                rolling_range(0, n, dt, x, z, om, radius, free, nbr, nnbr, spring, wall_spring,
-                              cp, dom, acc)
+                rolling_walls_range(0, n, dt, x, z, om, radius, free, wall_spring, cp, dom, acc)
             bad, need = particle_range(0, n, dt, t, fluid_now, step0 + step, ff,
                                x, z, vx, vz, om, xb, zb, vxb, vzb, omb, hx, hz, ho,
                               radius, inv_mt, inv_inertia, weight, mass, inertia, vol_w, free,
@@ -1099,10 +1086,9 @@ def advance_serial(n_steps, step0, n_fluid, ff, dt, t0, x, z, vx, vz, om, xb, zb
         else:
             if half == 2:
                 pair_forces_range(0, n, dt, xb, zb, vxb, vzb, omb, radius, free, nbr, nnbr, spring,
-                                  cp, dom, acc)
+                                  cp, dom, acc, roll)
             if roll is not None:
-                rolling_range(0, n, dt, xb, zb, omb, radius, free, nbr, nnbr, spring, wall_spring,
-                              cp, dom, acc)
+                rolling_walls_range(0, n, dt, xb, zb, omb, radius, free, wall_spring, cp, dom, acc)
             bad, need = particle_range(0, n, dt, t, fluid_now, step0 + step, ff,
                                xb, zb, vxb, vzb, omb, x, z, vx, vz, om, hx, hz, ho,
                               radius, inv_mt, inv_inertia, weight, mass, inertia, vol_w, free,
@@ -1159,10 +1145,10 @@ def advance_parallel(n_steps, step0, n_fluid, ff, dt, t0, x, z, vx, vz, om, xb, 
         if step % 2 == 0:
             for b in prange(nblk):
                 pair_forces_range(b * BLOCK, min(n, (b + 1) * BLOCK), dt, x, z, vx, vz, om,
-                                  radius, free, nbr, nnbr, spring, cp, dom, acc_t[b])
+                                  radius, free, nbr, nnbr, spring, cp, dom, acc_t[b], roll)
                 if roll is not None:
-                    rolling_range(b * BLOCK, min(n, (b + 1) * BLOCK), dt, x, z, om, radius, free,
-                                  nbr, nnbr, spring, wall_spring, cp, dom, acc_t[b])
+                    rolling_walls_range(b * BLOCK, min(n, (b + 1) * BLOCK), dt, x, z, om, radius,
+                                        free, wall_spring, cp, dom, acc_t[b])
             for b in prange(nblk):
                 gather_blocks(b * BLOCK, min(n, (b + 1) * BLOCK), acc_t, acc)
                 particle_range(b * BLOCK, min(n, (b + 1) * BLOCK), dt, t, fluid_now, step0 + step, ff,
@@ -1175,10 +1161,10 @@ def advance_parallel(n_steps, step0, n_fluid, ff, dt, t0, x, z, vx, vz, om, xb, 
         else:
             for b in prange(nblk):
                 pair_forces_range(b * BLOCK, min(n, (b + 1) * BLOCK), dt, xb, zb, vxb, vzb, omb,
-                                  radius, free, nbr, nnbr, spring, cp, dom, acc_t[b])
+                                  radius, free, nbr, nnbr, spring, cp, dom, acc_t[b], roll)
                 if roll is not None:
-                    rolling_range(b * BLOCK, min(n, (b + 1) * BLOCK), dt, xb, zb, omb, radius,
-                                  free, nbr, nnbr, spring, wall_spring, cp, dom, acc_t[b])
+                    rolling_walls_range(b * BLOCK, min(n, (b + 1) * BLOCK), dt, xb, zb, omb,
+                                        radius, free, wall_spring, cp, dom, acc_t[b])
             for b in prange(nblk):
                 gather_blocks(b * BLOCK, min(n, (b + 1) * BLOCK), acc_t, acc)
                 particle_range(b * BLOCK, min(n, (b + 1) * BLOCK), dt, t, fluid_now, step0 + step, ff,

@@ -5,8 +5,10 @@ flank slope of 12°–28° (2D repose of sliding-friction discs is ~15–25°; o
 frictionless discs (μ = 0) keep spreading (slope below 0.6× the frictional one, wider base).
 A 30° start compacts (the lattice is 1.2 D apart) to about 19° whatever the contact law, so the
 rolling-resistance test starts at 60°: there μ_r = 0 gives 16.5–18.3° (seeds 0–3, the same
-repose) and the EPSD2 moment with μ_r = 0.2 24–36° (mean 28°), 0.3 27–32°, 0.5 29–44°: about
-the repose of natural sand (30–34°) from μ_r ≈ 0.2 on (Ai et al. 2011 report the same rise).
+repose) and the EPSD2 moment with μ_r = 0.2 25–29° (mean 27.4°), 0.3 30–36° (32.2°), 0.5 32–42°
+(36.0°): about the repose of natural sand (30–34°) from μ_r ≈ 0.2 on (Ai et al. 2011 report the
+same rise). (With the moment in a pass of its own, before it moved into the pair pass, the
+round-off order differed and the four heaps gave 24–36°, 27–32°, 29–44°, means 28.1, 29.5, 36.9°.)
 """
 import math
 
@@ -75,5 +77,5 @@ def test_heap_stands_steeper_with_rolling_resistance():
     ang_r, _, ke_r = _heap(0.55, slope=60.0, mu_r=0.2)
     ang_0, _, _ = _heap(0.55, slope=60.0)
     assert 12.0 <= ang_0 <= 24.0
-    assert 22.0 <= ang_r <= 40.0 and ang_r > 1.3 * ang_0      # seed 0: 25.3° against 16.5°
+    assert 22.0 <= ang_r <= 40.0 and ang_r > 1.3 * ang_0      # seed 0: 29.1° against 16.5°
     assert ke_r < 1e-15

@@ -146,3 +146,15 @@ def test_rolling_friction_at_zero_leaves_the_recorded_configuration_unchanged():
     on = config.validate({"contact": {"rolling_friction": 0.2}})
     assert _config_hash(on) != _config_hash(new)
     assert config.canonical(on)["contact"]["rolling_friction"] == 0.2
+
+
+def test_rolling_resistance_refuses_the_one_pass_serial_layout():
+    """The pairs' moments are added in the two-pass layout's pair pass (kernels.pair_forces_range):
+    the one-pass serial layout (``serial_passes = 1``, pairs inside the update) has no place for
+    them, so a rolling system refuses it before stepping instead of running without the moment."""
+    t, v, s = _rolling_sphere(0.1, t_end=1e-3, n_out=1)
+    x0 = s.x.copy()
+    s.serial_passes = 1
+    with pytest.raises(ValueError, match="serial_passes = 1 with rolling resistance"):
+        s.advance(10)
+    assert np.array_equal(s.x, x0)
