@@ -4,9 +4,11 @@ Settled periodic beds of 5k and 20k grains (the 20k bed is the 5k bed tiled 4× 
 relaxed) at Δt = 4.5e-6 s, default contact set, 1 and 2 threads, without and with fluid forcing
 (bilinear/linear-in-time sampling, bed-following exposure, drag + lift + added mass + buoyancy).
 The rolling moment's cost (``contact.rolling_friction`` 0.2 against 0, serial kernel, timed
-alternately) is a row of its own. Median of ≥ 3 runs; million particle-steps per CPU-second, CPU-seconds from ``time.process_time``
-(all threads of this process, so time-sharing with other jobs on a loaded machine does not count,
-and idle spinning of worker threads does); the wall-clock rate is reported next to it.
+alternately, 11 rounds) is a row of its own; "alternately" means in rounds whose order reverses
+every round, so that neither system always runs first. Median of ≥ 3 runs; million particle-steps
+per CPU-second, CPU-seconds from ``time.process_time`` (all threads of this process, so
+time-sharing with other jobs on a loaded machine does not count, and idle spinning of worker
+threads does); the wall-clock rate is reported next to it.
 Reference (issue 3, same machine class): LAMMPS true 2D 1.15e7, LIGGGHTS 5.1–7.6e6, Yade 1.6e6
 particle-steps per CPU-second. Last line: ``dem_mpsteps_1t=<5k bed, 1 thread, no fluid>``.
 
@@ -109,10 +111,13 @@ def measure(bed, threads, fluid_on, n_steps, repeats, force_parallel=False):
 
 def _interleave(systems, n_steps, repeats):
     """Million particle-steps per CPU-second of each system, timed alternately (a shared load
-    hits all of them alike): one list of ``repeats`` rates per system."""
+    hits all of them alike; the order reverses every round, so a drift within a round does not
+    favour one): one list of ``repeats`` rates per system, entry r of each from round r."""
     rates = tuple([] for _ in systems)
-    for _ in range(repeats):
-        for k, s in enumerate(systems):
+    for r in range(repeats):
+        order = range(len(systems)) if r % 2 == 0 else reversed(range(len(systems)))
+        for k in order:
+            s = systems[k]
             c = time.process_time()
             s.advance(n_steps)
             rates[k].append(s.n * n_steps / (time.process_time() - c) / 1e6)
@@ -196,7 +201,7 @@ def main(argv=None):
               f"{100 * overhead[label]:+.1f} % CPU per particle-step", flush=True)
     # the rolling moment's cost (in the pair pass, plus a pass over the walls), on the first bed
     label, bed, n = sizes[0]
-    off, on = measure_rolling(bed, n, max(a.repeats, 5))
+    off, on = measure_rolling(bed, n, max(a.repeats, 11))
     for r in (off, on):
         r["bed"] = label
         rows.append(r)
