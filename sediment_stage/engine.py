@@ -236,7 +236,7 @@ class DemSystem:
 
     @property
     def _roll(self):
-        """The kernels' rolling switch: None compiles the loop without the moment's pass."""
+        """The kernels' rolling switch: None compiles the pair pass without the moment."""
         return self.cp if self.cp[8] > 0.0 else None
 
     @property

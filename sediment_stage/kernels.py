@@ -11,7 +11,8 @@ third law) in the block's own accumulator, then the update pass (``particle_rang
 sums and adds walls, gravity, fluid forces, integration and diagnostics. One block per thread,
 one accumulator per block: the blocks never write the same memory, and the parallel result
 equals the serial one to round-off (only the order of the sums differs). A full table (each pair
-in both rows, gather form, ``half`` 0) and a fused one-pass variant (``half`` 1) stay available.
+in both rows, gather form, ``half`` 0) and a fused one-pass variant (``half`` 1) stay available,
+without rolling resistance (its pair moments are added in the pair pass; the engine refuses them).
 
 Integration: leapfrog (kick–drift) on an owned half-step velocity h: h^{n+1/2} = h^{n−1/2} + a^n Δt,
 x^{n+1} = x^n + h^{n+1/2} Δt. Velocity-dependent forces (dashpots, drag) use the full-step
