@@ -4,6 +4,10 @@
 ``nnan``, which lets LLVM fold ``isnan``/``isfinite`` to constants and silently disables the health
 guards. Two flavours of the same loops exist: ``JIT_SERIAL`` (no threading runtime, used for one
 thread) and ``JIT_PARALLEL`` (``prange`` over particles, one parallel region per substep).
+The two flavours are two source functions (``rebuild_serial``/``rebuild_parallel``, ``advance_*``
+in ``kernels.py``), not one Python function compiled twice: numba's on-disk cache keys an entry on
+the function and its signature, not on its target options, so a serial and a parallel dispatcher
+of one function would load each other's machine code from the cache (numba issue #6845).
 """
 import logging
 import math
