@@ -16,13 +16,13 @@ from matplotlib.animation import FuncAnimation, PillowWriter  # noqa: E402
 import numpy as np  # noqa: E402
 
 from .figures import MODE_COLOURS  # noqa: E402
-from .transport import MODE_NAMES  # noqa: E402
+from .transport import MODE_NAMES, trailing_periods  # noqa: E402
 
 
 def last_cycle_indices(times, period, max_frames):
-    """Indices of the snapshots in the last period [t_end − T, t_end], at most ``max_frames``."""
+    """Indices of the snapshots in the last period (t_end − T, t_end], at most ``max_frames``."""
     t = np.asarray(times)
-    idx = np.flatnonzero(t >= t[-1] - period + 1e-9 * period)
+    idx = np.flatnonzero(trailing_periods(t, t[-1], 1, period))
     if idx.size < 2:
         idx = np.arange(t.size)
     if idx.size > max_frames:

@@ -425,7 +425,7 @@ def saturation_fit(t_over_T, zs_over_H, t_min=1.0, identified_fraction=0.5):
     y = np.asarray(zs_over_H, float)
     sel = np.isfinite(t) & np.isfinite(y) & (t >= t_min) & (t > 0)
     t, y = t[sel], y[sel]
-    if t.size < 4 or not np.any(y > 0):
+    if np.count_nonzero(y > 0) < 4:
         return None
     t_max = float(t.max())
 

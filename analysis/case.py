@@ -80,11 +80,11 @@ def analyze_sediment(sed, case, opts):
     t = sed.time
     n = t.size
     t_start = float(t[0])
-    in_cycle = t >= t[-1] - opts["cycle_window_periods"] * T - 1e-9 * T
-    in_final = t >= t[-1] - opts["final_window_periods"] * T - 1e-9 * T
+    in_cycle = transport.trailing_periods(t, t[-1], opts["cycle_window_periods"], T)
+    in_final = transport.trailing_periods(t, t[-1], opts["final_window_periods"], T)
     fig7_idx = sorted(set(np.round(np.linspace(0, n - 1, min(n, 5))).astype(int).tolist()))
     anim_idx = set(animation.last_cycle_indices(t, T, opts["animation_frames"]).tolist())
-    last = np.flatnonzero(t >= t[-1] - T + 1e-9 * T)
+    last = np.flatnonzero(transport.trailing_periods(t, t[-1], 1, T))
     fig14_idx = sorted({int(last[np.argmin(np.abs(t[last] - (t[-1] - T + q * T / 6)))])
                         for q in range(1, 7)}) if last.size else [n - 1]
     x8, W = L / 8, opts["section_width_wavelengths"] * L
@@ -127,7 +127,6 @@ def analyze_sediment(sed, case, opts):
     x_interior = x_end - max(END_MARGIN_WAVELENGTHS * L, 10 * D)
     w0, w1 = opts["scour_window"]
     x_lo, x_hi = w0 * L, min(w1 * L, x_interior)
-    P = opts["final_window_periods"] * T
     zs = np.empty(n)          # instantaneous profile
     xzs = np.empty(n)
     zs_pm = np.empty(n)       # profile averaged over the trailing final_window_periods
@@ -136,7 +135,7 @@ def analyze_sediment(sed, case, opts):
         warnings.simplefilter("ignore", RuntimeWarning)
         for i in range(n):
             zs[i], xzs[i] = bed.scour_depth_in_window(x_bins, erosion[i], x_lo, x_hi)
-            sel = (t >= t[i] - P - 1e-9 * T) & (t <= t[i])
+            sel = transport.trailing_periods(t, t[i], opts["final_window_periods"], T)
             zs_pm[i], xzs_pm[i] = bed.scour_depth_in_window(
                 x_bins, zb[0] - np.nanmean(zb[sel], axis=0), x_lo, x_hi)
         zb_final = np.nanmean(zb[in_final], axis=0)
@@ -167,7 +166,11 @@ def analyze_sediment(sed, case, opts):
                        fit_first_minimum_x=None if at_bound else _f(xmin),
                        fit_explained_variance=_f(ev), extrema_period=_f(ext_period),
                        minima_x=[float(m) for m in minima])
-        if at_bound:
+        if not math.isfinite(lam):
+            pattern["reason"] = (f"no wavelength to scan: the bed interior ({extent:.3g} m) is "
+                                 f"shorter than 0.2 L = {lam_lo:.3g} m" if lam_hi <= lam_lo else
+                                 "fewer than 8 finite bins of bed change to fit")
+        elif at_bound:
             pattern["reason"] = (f"best-fitting wavelength {lam:.3g} m lies on the scan bound "
                                  f"[{lam_lo:.3g}, {lam_hi:.3g}] m: no dominant pattern period")
     # how deep the bed is under the scour window: the free grains over the floor at t = 0, and what
@@ -290,7 +293,7 @@ def analyze_fluid(fluid, case, opts):
     z0 = opts["fig4_height"]
     if fluid.z[0] <= z0 <= fluid.z[-1] and fluid.x[0] <= x0 <= fluid.x[-1]:
         u_pt, wet_pt, x_used = streaming.point_series(fluid, "u", x0, z0)
-        sel = (fluid.time >= a - 1e-9) & (fluid.time <= b + 1e-9)
+        sel = transport.trailing_periods(fluid.time, b, (b - a) / T, T)
         amp, psi, mean = streaming.fit_sinusoid(fluid.time[sel], u_pt[sel], T)
         th_amp = H * (2 * math.pi / T) * math.cosh(k * z0) / math.sinh(k * h) * abs(math.sin(k * x_used))
         res["fig4"] = dict(t=fluid.time, u=u_pt, x=x_used, z=z0, fit_amplitude=amp, fit_phase=psi,
@@ -316,6 +319,41 @@ def analyze_fluid(fluid, case, opts):
 # --------------------------------------------------------------------------------------------
 # orchestration
 # --------------------------------------------------------------------------------------------
+# everything `case` writes into its output directory (check_out_dir)
+OUTPUT_NAMES = frozenset({"metrics.json", "figures", "bed_profile.csv", "scour_time.csv",
+                          "suspended_cycle.csv", "modes.csv", "sediment_velocity_grid.csv",
+                          "streaming.csv", "fluid_cycle_L8.csv"})
+
+
+def check_out_dir(out_dir, inputs):
+    """Refuse an output directory the analysis must not replace, before any work.
+
+    ``run_case`` writes into ``<out_dir>.part`` and then replaces ``out_dir`` with it, so an existing
+    ``out_dir`` (and ``.part``) is deleted: allowed only where it holds nothing but what the
+    analysis writes (:data:`OUTPUT_NAMES`: an earlier output, or what Snakemake left of one after
+    removing the declared outputs) and none of the inputs. A path without a name ('.', '/') is
+    refused.
+    """
+    out_dir = Path(out_dir)
+    if out_dir.name in ("", ".", "..") or out_dir.resolve() == Path(out_dir.resolve().anchor):
+        raise AnalysisInputError(f"--out-dir {str(out_dir)!r}: give a directory by name (the analysis "
+                                 "replaces it as a whole), not '.', '..' or '/'")
+    res = out_dir.resolve()
+    part = res.with_name(res.name + ".part")
+    for d in (res, part):
+        for p in inputs:
+            if p is not None and (d == Path(p).resolve() or d in Path(p).resolve().parents):
+                raise AnalysisInputError(f"--out-dir {out_dir}: input {p} lies in {d}, which the "
+                                         "analysis replaces; write the analysis elsewhere")
+    if out_dir.exists():
+        foreign = (sorted(p.name for p in out_dir.iterdir() if p.name not in OUTPUT_NAMES)
+                   if out_dir.is_dir() else [out_dir.name])
+        if foreign:
+            raise AnalysisInputError(f"--out-dir {out_dir}: exists and holds {foreign[:5]}, which the "
+                                     "analysis does not write; it would replace the directory: remove "
+                                     "it or give another path")
+
+
 def run_case(out_dir, case, options=None, fluid_path=None, sediment_path=None, bed_path=None):
     """Validate all inputs, analyse, write everything to ``out_dir`` (atomically). Returns metrics."""
     case = parse_case(case)
@@ -323,6 +361,7 @@ def run_case(out_dir, case, options=None, fluid_path=None, sediment_path=None, b
     if fluid_path is None and sediment_path is None:
         raise AnalysisInputError("case: no input; give a fluid file (--fluid) and/or a sediment file "
                                  "(--sediment)")
+    check_out_dir(out_dir, (fluid_path, sediment_path, bed_path))
     fluid = open_fluid(fluid_path, case) if fluid_path else None
     sed = None
     try:

@@ -75,8 +75,9 @@ OPTIONS_SCHEMA = {
                          "maxItems": 2, "default": [0.125, 0.375],
                          "description": "x-window [x0/L, x1/L] around the first node for Zs(t)"},
         "final_window_periods": {"type": "number", "exclusiveMinimum": 0, "default": 1.0,
-                                 "description": "Zs,m = mean of Zs over the snapshots of the last "
-                                                "this-many periods"},
+                                 "description": "Zs,m = the largest erosion, in the scour window, of the bed "
+                                                "profile averaged over the snapshots of the last "
+                                                "this-many periods (analysis/bed.py)"},
         "fit_start_periods": {"type": "number", "minimum": 0, "default": 1.0,
                               "description": "power-law fit of Zs/H vs t/T uses t/T >= this"},
         "fluid_fraction_threshold": {"type": "number", "exclusiveMinimum": 0, "maximum": 1,

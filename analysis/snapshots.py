@@ -65,7 +65,7 @@ class SnapshotAnalyzer:
         phi = bed.solid_fraction(g, x, z, self.sed.diameter)
         zb_raw = bed.surface_from_solid_fraction(g, phi, o["solid_fraction_threshold"], self.D)
         zb = bed.smooth_profile(zb_raw, self.smooth_bins)
-        zeta = transport.height_above_bed(x, z, self.sed.diameter, g.bin_of, zb, g.z0)
+        zeta = transport.height_above_bed(x, z, self.sed.diameter, g, zb, g.z0)
         phil = transport.local_solid_fraction(g, phi, x, z, self.sed.diameter)
         mode = transport.classify_modes(
             zeta, np.hypot(u, w), phil, self.sed.fixed, o["rest_speed"], o["bed_layer_diameters"],

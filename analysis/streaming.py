@@ -159,7 +159,8 @@ def column_cycle(fluid, name, x0, period, window, n_bins):
     """Phase-binned cycle (phase = t/T mod 1) of the column at x0 over the window: (phases, nz×n)."""
     i = int(np.argmin(np.abs(fluid.x - x0)))
     a, b, _ = window
-    sel = np.flatnonzero((fluid.time >= a - 1e-9) & (fluid.time <= b + 1e-9))
+    # (a, b]: a window of whole periods closed at both ends would hold its first phase twice
+    sel = np.flatnonzero((fluid.time > a + 1e-9 * period) & (fluid.time <= b + 1e-9 * period))
     if sel.size == 0:
         return None
     cols = np.stack([np.asarray(fluid.ds[name][n, :, i], float) for n in sel], axis=1)

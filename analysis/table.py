@@ -46,6 +46,10 @@ COLUMNS = ["run", "case", "T", "H", "h", "L", "kh", "h_over_L", "Zs_m", "Zs_m_ov
            "checks_passed", "checks_failed"]
 
 
+# the wave fields every row reads (row_of); `analysis case` writes them all
+WAVE_KEYS = ("T", "H", "h", "L", "kh", "h_over_L", "xie_formula_Zs_m")
+
+
 def load_metrics(paths):
     out = []
     for p in paths:
@@ -58,6 +62,10 @@ def load_metrics(paths):
             raise AnalysisInputError(f"table: metrics file {p}: not JSON ({e})") from None
         if not isinstance(m, dict) or "wave" not in m or "case" not in m:
             raise AnalysisInputError(f"table: file {p}: not an analysis metrics.json (no 'wave'/'case')")
+        missing = [k for k in WAVE_KEYS if not isinstance(m["wave"], dict) or k not in m["wave"]]
+        if missing:
+            raise AnalysisInputError(f"table: file {p}: its 'wave' lacks {missing} (an analysis "
+                                     f"metrics.json has {list(WAVE_KEYS)})")
         m["_dir"] = p.parent
         out.append(m)
     paths = [str(Path(p).resolve()) for p in paths]
@@ -206,14 +214,29 @@ def first_hole_flanks(m):
 
 
 def read_csv_columns(path):
-    """A CSV written by `case` as {column: float array}; None when missing or empty."""
+    """A CSV written by `case` as {column: float array}; None when missing or empty.
+
+    Raises AnalysisInputError naming the file, column, row and value when a cell is not a number
+    (a CSV that `case` did not write)."""
     if not Path(path).exists():
         return None
     with open(path) as f:
         rows = list(csv.DictReader(f))
     if not rows:
         return None
-    return {k: np.array([float(r[k]) if r[k] != "" else np.nan for r in rows]) for k in rows[0]}
+    out = {}
+    for k in rows[0]:
+        col = np.empty(len(rows))
+        for n, r in enumerate(rows):
+            v = r[k]
+            try:
+                col[n] = float(v) if v not in ("", None) else np.nan
+            except (TypeError, ValueError):
+                raise AnalysisInputError(
+                    f"{path}: column {k!r}, data row {n + 1}: {v!r} is not a number (not a CSV "
+                    "written by `analysis case`)") from None
+        out[k] = col
+    return out
 
 
 def trend_path(out_csv):

@@ -46,10 +46,16 @@ MODE_NAMES = ("deposited", "sheet", "saltation", "suspended")
 DEPOSITED, SHEET, SALTATION, SUSPENDED = range(4)
 
 
-def height_above_bed(x, z, diameter, bin_of, zb_bins, z_floor):
-    """ζ = (z − z_b(x))/D for each grain; bins without a bed use the grid floor ``z_floor``."""
-    ib = bin_of(x)
-    zb = np.where(ib >= 0, np.asarray(zb_bins)[np.clip(ib, 0, None)], np.nan)
+def height_above_bed(x, z, diameter, grid, zb_bins, z_floor):
+    """ζ = (z − z_b(x))/D for each grain; bins without a bed use the grid floor ``z_floor``.
+
+    A grain beyond either end of the profile grid (which covers the initial bed; grains slump past
+    its seaward end) is measured from the surface of the nearest end bin, the bed continued flat:
+    measured from the grid floor instead, a grain at rest on the bottom there would sit 1.5 D
+    "above the bed" and count as moving sheet load.
+    """
+    i = np.floor((np.asarray(x, float) - grid.x0) / grid.bin_width).astype(np.int64)
+    zb = np.asarray(zb_bins, float)[np.clip(i, 0, grid.nx - 1)]
     zb = np.where(np.isfinite(zb), zb, z_floor)
     return (np.asarray(z) - zb) / np.asarray(diameter)
 
@@ -115,7 +121,7 @@ def flux_suspended_ratio(diag_time, flux_by_mode, mode_names, t_from, period, n_
         return None
     t = np.asarray(diag_time, float)
     f = np.abs(np.asarray(flux_by_mode, float))
-    sel = (t >= t_from) & np.all(np.isfinite(f), axis=1)
+    sel = (t > t_from + 1e-9 * period) & np.all(np.isfinite(f), axis=1)
     if not sel.any():
         return None
     f, t = f[sel], t[sel]
@@ -128,6 +134,18 @@ def flux_suspended_ratio(diag_time, flux_by_mode, mode_names, t_from, period, n_
         per_bin = np.where(den > 0, num / den, np.nan)
     return (float(f[:, js].sum() / tot) if tot > 0 else math.nan,
             (np.arange(n_bins) + 0.5) / n_bins, per_bin)
+
+
+def trailing_periods(t, t_end, n_periods, period):
+    """Mask of the frames in the half-open window (t_end − n_periods·T, t_end].
+
+    Half-open, so that frames uniform in phase give each phase once: a closed window of whole
+    periods holds its first phase twice (its two ends), which biases every mean over it toward
+    that phase (a grain u = U sin ωt sampled every T/8 over 5 periods then averages U/41, not 0).
+    The 1e-9·T guards the frame that sits exactly n_periods·T before t_end against round-off.
+    """
+    t = np.asarray(t, float)
+    return (t > t_end - n_periods * period + 1e-9 * period) & (t <= t_end + 1e-9 * period)
 
 
 def phase_of(t, period):

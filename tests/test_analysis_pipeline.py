@@ -55,7 +55,7 @@ def _expected_bed(info):
     xs = np.linspace(L / 8, 3 * L / 8, 20001)
     shape = -synthetic_case.surface(xs, 1.0, L)
     a = A * np.sqrt((t - t0) / (t1 - t0))
-    final = t >= t1 - T - 1e-9
+    final = t > t1 - T + 1e-9 * T          # (t_end − T, t_end]: each phase once
     return float(np.mean(a[final]) * shape.max()), float(xs[np.argmax(shape)])
 
 
@@ -96,8 +96,8 @@ def test_case_metrics_match_the_prescribed_answers(case_run):
         st = list(csv.DictReader(fh))
     ts = np.array([float(r["t"]) for r in st])
     a = A * np.sqrt((ts - t0) / (t1 - t0))
-    shape_max = zs_expected / np.mean(a[ts >= t1 - T - 1e-9])
-    pm = np.array([np.mean(a[(ts >= tt - T - 1e-9) & (ts <= tt)]) for tt in ts]) * shape_max
+    shape_max = zs_expected / np.mean(a[ts > t1 - T + 1e-9 * T])
+    pm = np.array([np.mean(a[(ts > tt - T + 1e-9 * T) & (ts <= tt)]) for tt in ts]) * shape_max
     np.testing.assert_allclose([float(r["Zs_period_mean"]) for r in st], pm, atol=0.15 * D)
     assert float(st[-1]["Zs_period_mean"]) == pytest.approx(b["Zs_m"], rel=1e-7)
     assert b["relative_error_vs_measured"] == pytest.approx(b["Zs_m"] / 0.013 - 1, rel=1e-9)
@@ -329,12 +329,13 @@ def test_bad_input_gives_one_clear_error_and_writes_nothing(inputs, tmp_path, ca
             for k, v in over.items()}
     out = tmp_path / "out"
     out.mkdir()
-    (out / "keep.txt").write_text("previous result")
+    (out / "metrics.json").write_text("previous result")      # an earlier output: kept on failure
     rc, stdout, err = run_cli(_case_args(info, out, **over), capsys)
     assert rc == 2
     lines = [ln for ln in err.splitlines() if ln.startswith("analysis: error:")]
     assert len(lines) == 1 and needle in lines[0], err
-    assert sorted(p.name for p in out.iterdir()) == ["keep.txt"]
+    assert sorted(p.name for p in out.iterdir()) == ["metrics.json"]
+    assert (out / "metrics.json").read_text() == "previous result"
     assert not out.with_name("out.part").exists()
 
 
@@ -375,3 +376,41 @@ def test_scour_fit_from_the_csv_equals_the_case_metrics(case_run, tmp_path, caps
     bad.write_text("a,b\n1,2\n")
     assert cli.main(["scour-fit", "--scour-time", str(bad)]) == 2
     assert "not a scour_time.csv" in capsys.readouterr().err
+    # a CSV with a text column: one error naming the file, the column and the value
+    foreign = tmp_path / "foreign.csv"
+    foreign.write_text("run,t_over_T,Zs_period_mean_over_H\nxie1,1.0,0.1\n")
+    assert cli.main(["scour-fit", "--scour-time", str(foreign)]) == 2
+    err = capsys.readouterr().err
+    assert "foreign.csv" in err and "'run'" in err and "'xie1' is not a number" in err
+
+
+def test_table_refuses_a_metrics_file_without_the_wave_fields(tmp_path, capsys):
+    """A JSON with 'wave' and 'case' but not the wave's numbers is refused by name (it gave a
+    KeyError traceback from the row builder)."""
+    p = tmp_path / "metrics.json"
+    p.write_text(json.dumps({"wave": {"T": 1.17}, "case": "x"}))
+    rc, _, err = run_cli(["table", "--inputs", str(p), "--out", str(tmp_path / "t.csv")], capsys)
+    assert rc == 2 and "lacks ['H', 'h', 'L', 'kh', 'h_over_L', 'xie_formula_Zs_m']" in err
+    assert not (tmp_path / "t.csv").exists()
+
+
+def test_out_dir_holding_other_files_or_an_input_is_refused_and_left_alone(inputs, case_run, tmp_path, capsys):
+    """`case` replaces its --out-dir as a whole, so it refuses (before any work, input files untouched)
+    a directory that holds anything it does not write, one that holds an input, and '.'; an earlier
+    output of its own (all of whose names are in OUTPUT_NAMES) is replaced."""
+    from analysis.case import OUTPUT_NAMES
+    d, info = inputs
+    out, _, _ = case_run
+    assert {p.name for p in out.iterdir()} <= OUTPUT_NAMES
+    precious = tmp_path / "precious"
+    precious.mkdir()
+    sed = precious / "sed.nc"
+    shutil.copy(info["sediment"], sed)
+    (precious / "notes.txt").write_text("mine")
+    base = ["case", "--case-json", json.dumps(CASE), "--fluid", info["fluid"], "--bed", info["bed"]]
+    rc, _, err = run_cli(base + ["--sediment", str(sed), "--out-dir", str(precious)], capsys)
+    assert rc == 2 and "lies in" in err and sed.exists()
+    rc, _, err = run_cli(base + ["--sediment", info["sediment"], "--out-dir", str(precious)], capsys)
+    assert rc == 2 and "'notes.txt'" in err and (precious / "notes.txt").read_text() == "mine"
+    rc, _, err = run_cli(base + ["--sediment", info["sediment"], "--out-dir", "."], capsys)
+    assert rc == 2 and "by name" in err

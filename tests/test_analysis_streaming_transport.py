@@ -197,3 +197,62 @@ def test_streaming_falls_back_to_the_stored_cycle(tmp_path):
     assert m["fluid"]["streaming_source"] == "u_cycle"
     assert m["fluid"]["streaming_ratio"] == pytest.approx(0.7, abs=2e-3)
     assert m["fluid"]["periods"] == 0 and "fig4_point" not in m["fluid"]
+
+
+def test_trailing_periods_hold_each_phase_once():
+    """The cycle and final windows are half-open, (t_end − nT, t_end]: frames every T/8 give 8 per
+    period. A closed window of n whole periods holds its first phase twice (both ends)."""
+    T = 1.17
+    t = 2 * T + np.arange(0, 6.25 * T + 1e-9, T / 8)
+    for n in (1, 3, 5):
+        sel = transport.trailing_periods(t, t[-1], n, T)
+        assert sel.sum() == 8 * n
+        assert len(set(np.round(transport.phase_of(t[sel], T) * 8).astype(int) % 8)) == 8
+    # the mean of u = U sin ωt over the window is 0 (the closed window gave U/41 for n = 5)
+    u = 0.2 * np.sin(2 * np.pi * t / T)
+    assert abs(np.mean(u[transport.trailing_periods(t, t[-1], 5, T)])) < 1e-15
+
+
+def test_case_windows_average_a_heaving_grain_to_zero(tmp_path):
+    """End to end through analyze_sediment: one free grain above a lattice bed with u = U sin ωt,
+    frames every T/8 over 6.25 periods ending at phase 1/4. The period-averaged grain velocity
+    (Fig. 12) over the 5-period cycle window is 0 to round-off (the closed window of before gave
+    U/41 = 4.9 mm/s, half of test 1's Longuet-Higgins streaming); 8 frames per period."""
+    from analysis import case as case_mod
+    from analysis.io import open_sediment, parse_options
+    case = parse_case(CASE)
+    T, L = case["T"], 2 * math.pi / case["k"]
+    xb, zb, fixed = synthetic.lattice_bed(lambda xx: 0 * xx, 0.0, 0.6 * L, D, 5)
+    nb = xb.size
+    times = 2 * T + np.arange(0, 6.25 * T + 1e-9, T / 8)
+    snaps = (dict(x=np.r_[xb, L / 8], z=np.r_[zb, 10 * D], u=np.r_[np.zeros(nb), 0.2 * math.sin(2 * math.pi * t / T)],
+                  w=np.zeros(nb + 1), omega=np.zeros(nb + 1)) for t in times)
+    p = synthetic.write_sediment_file(tmp_path / "s.nc", case, times, snaps, np.full(nb + 1, D), np.r_[fixed, 0])
+    opts = parse_options({"smoothing_diameters": 0})
+    s = case_mod.analyze_sediment(open_sediment(p, case), case, opts)
+    assert s["n_cycle_snapshots"] == 8 * opts["cycle_window_periods"] == 40
+    assert s["n_final_snapshots"] == 8
+    vg = s["vgrid"]
+    i, j = int((L / 8 - vg.x0) // vg.cell), int((10 * D - vg.z0) // vg.cell)
+    assert s["vg_count"][j, i] == 40 and abs(s["vg_u"][j, i]) < 1e-12
+
+
+def test_a_grain_at_rest_beyond_the_grid_end_is_deposited(tmp_path):
+    """The profile grid covers the initial bed; a grain that slumps past its seaward end and rests
+    on the bottom is measured from the nearest end bin's surface (ζ < 0, deposited), not from the
+    grid floor (ζ = 1.5, which made it sheet load)."""
+    from analysis.io import open_sediment, parse_options
+    from analysis.snapshots import SnapshotAnalyzer
+    case = parse_case(CASE)
+    T, L = case["T"], 2 * math.pi / case["k"]
+    xb, zb, fixed = synthetic.lattice_bed(lambda xx: 0 * xx, 0.0, 0.6 * L, D, 5)
+    nb = xb.size
+    times = np.array([2 * T, 2 * T + T / 8])
+    ends = [(0.6 * L - D, zb.max()), (0.6 * L + 3 * D, zb.min())]
+    snaps = (dict(x=np.r_[xb, xe], z=np.r_[zb, ze], u=np.zeros(nb + 1), w=np.zeros(nb + 1),
+                  omega=np.zeros(nb + 1)) for xe, ze in ends)
+    p = synthetic.write_sediment_file(tmp_path / "s.nc", case, times, snaps, np.full(nb + 1, D), np.r_[fixed, 0])
+    an = SnapshotAnalyzer(open_sediment(p, case), parse_options({}))
+    s = an.analyze(1)
+    assert s.x[-1] > an.grid.x_edges[-1]
+    assert s.zeta[-1] < 0 and s.mode[-1] == transport.DEPOSITED

@@ -169,6 +169,10 @@ def test_saturation_fit_recovers_a_known_equilibrium_and_refuses_a_growing_run()
     assert grow["tau_fit"] > 30.0                      # the record: T_s beyond half the run
     assert bed.saturation_fit(t[:3], y[:3]) is None
     assert bed.saturation_fit(t, -y) is None
+    # fewer than 4 points of positive scour: no fit (ten points, three positive)
+    few = np.r_[-np.ones(7), 0.1, 0.2, 0.3]
+    assert bed.saturation_fit(np.arange(1.0, 11.0), few) is None
+    assert bed.saturation_fit(np.arange(1.0, 12.0), np.r_[few, 0.4]) is not None
 
 
 def test_first_hole_is_the_one_in_front_of_the_wall():
