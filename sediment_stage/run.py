@@ -193,6 +193,11 @@ def run(cfg, fluid_path, bed_path, out, threads=1, resume=False, extend_from=Non
         log.info("%s at step %d (t = %.6g s)", what, s.step, s.time)
     elif resume is True:
         log.warning("--resume: no checkpoint %s; starting from the beginning", ckpt)
+    if st is None and ckpt.exists():
+        # a fresh start: an older checkpoint must not survive next to the new .part (an
+        # interrupted fresh start would keep both, and a later resume join them)
+        log.warning("starting from the beginning: removing the earlier checkpoint %s", ckpt)
+        ckpt.unlink()
     writer = SedimentWriter(out, s.n, s.diameter, 1 - s.free, o["sections"], attrs,
                             resume=resumed)
     if extended:
@@ -230,7 +235,8 @@ def run(cfg, fluid_path, bed_path, out, threads=1, resume=False, extend_from=Non
                 now = time.time()
                 if now - last_ckpt >= o["checkpoint_interval"] and s.step < n_total:
                     writer.sync()
-                    _write_checkpoint(ckpt, s, k_snap, k_diag, chash, ihash, cfg)
+                    _write_checkpoint(ckpt, s, k_snap, k_diag, chash, ihash, cfg,
+                                      part_created=str(writer.ds.getncattr("created")))
                     last_ckpt = now
             now = time.time()
             if now - last_log >= o["progress_interval"]:
@@ -305,6 +311,16 @@ def _checkpoint_mismatch(st, chash, ihash, cfg, part, fluid_path, bed_path):
         return "inputs it does not record (an older checkpoint)"
     if str(st["inputs_hash"]) != ihash:
         return "other fluid or bed files" + _inputs_difference(part, fluid_path, bed_path)
+    import netCDF4
+    with netCDF4.Dataset(part) as ds:
+        created = str(ds.getncattr("created")) if "created" in ds.ncattrs() else None
+        n_written = len(ds.dimensions["time"]) if "time" in ds.dimensions else 0
+    if "part_created" in st and str(st["part_created"]) != created:
+        # a later start of the same run wrote a new .part beside an older checkpoint
+        return (f"another partial output ({part.name} created {created}, the checkpoint's "
+                f"{st['part_created']})")
+    if n_written < int(st["k_snap"]):
+        return f"more snapshots ({int(st['k_snap'])}) than {part.name} holds ({n_written})"
     return ""
 
 

@@ -195,6 +195,41 @@ def test_resume_auto_continues_a_matching_checkpoint(files, tmp_path, monkeypatc
             assert np.allclose(a[v][:], b[v][:], rtol=1e-6, atol=1e-12), v
 
 
+def test_a_fresh_start_removes_the_earlier_checkpoint(files, tmp_path, monkeypatch, caplog):
+    """A run started over (no --resume) beside an interrupted one's checkpoint removes that
+    checkpoint: killed again before its own first checkpoint, it leaves nothing to resume, and
+    --resume-auto then gives the uninterrupted result. (The old checkpoint used to survive next to
+    the new .part, and a resume joined them into a file with masked snapshots, exit 0.) A
+    checkpoint is also tied to its .part by the .part's creation stamp."""
+    cfg = config.validate(RUN)
+    ref = tmp_path / "ref.nc"
+    runmod.run(cfg, files / "fluid.nc", files / "bed.nc", ref)
+    out = tmp_path / "res.nc"
+    ckpt, part = out.with_name(out.name + ".checkpoint.npz"), out.with_name(out.name + ".part")
+    _kill_after_checkpoint(files, cfg, out, monkeypatch)
+    caplog.set_level("INFO", logger="sediment_stage")
+
+    def dies_at_once(self, k, t, s):
+        raise KeyboardInterrupt("killed")
+    monkeypatch.setattr(io.SedimentWriter, "snapshot", dies_at_once)
+    with pytest.raises(KeyboardInterrupt):
+        runmod.run(cfg, files / "fluid.nc", files / "bed.nc", out)
+    monkeypatch.undo()
+    assert "removing the earlier checkpoint" in caplog.text
+    assert not ckpt.exists() and not part.exists() and not out.exists()
+    # a checkpoint beside a .part of another start is refused by name
+    _kill_after_checkpoint(files, cfg, out, monkeypatch)
+    with netCDF4.Dataset(part, "a") as ds:
+        ds.setncattr("created", "2000-01-01T00:00:00+00:00")
+    with pytest.raises(config.ConfigError, match="another partial output"):
+        runmod.run(cfg, files / "fluid.nc", files / "bed.nc", out, resume=True)
+    runmod.run(cfg, files / "fluid.nc", files / "bed.nc", out, resume="auto")
+    with netCDF4.Dataset(ref) as a, netCDF4.Dataset(out) as b:
+        for v in ("time", "x", "u", "flux"):
+            assert a[v].shape == b[v].shape, v
+            assert np.allclose(a[v][:], b[v][:], rtol=1e-6, atol=1e-12), v
+
+
 def _with_duration(duration, **over):
     c = json.loads(json.dumps(RUN))
     c["fluid"]["duration"] = duration
