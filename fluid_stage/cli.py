@@ -30,14 +30,20 @@ def _setup_logging():
                         format="%(asctime)s %(name)s %(levelname)s %(message)s")
 
 
-def _threads(value):
-    try:
-        n = int(value)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"--threads = {value!r}: allowed an integer >= 1") from None
-    if n < 1:
-        raise argparse.ArgumentTypeError(f"--threads = {value!r}: allowed an integer >= 1")
-    return n
+def _integer_at_least_1(flag):
+    def parse(value):
+        try:
+            n = int(value)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{flag} = {value!r}: allowed an integer >= 1") \
+                from None
+        if n < 1:
+            raise argparse.ArgumentTypeError(f"{flag} = {value!r}: allowed an integer >= 1")
+        return n
+    return parse
+
+
+_threads = _integer_at_least_1("--threads")
 
 
 def main(argv=None):
@@ -76,7 +82,7 @@ def main(argv=None):
     p_run.add_argument("--config", required=True)
     p_run.add_argument("--out", required=True)
     p_run.add_argument("--threads", type=_threads, default=None)
-    p_run.add_argument("--max-steps", type=int, default=None,
+    p_run.add_argument("--max-steps", type=_integer_at_least_1("--max-steps"), default=None,
                        help="stop after this many steps (smoke runs)")
     p_run.add_argument("--progress-interval", type=float, default=5.0,
                        help="seconds of wall time between progress lines")
@@ -89,9 +95,12 @@ def main(argv=None):
     args = parser.parse_args(argv)
     _setup_logging()
     if args.command == "run":
+        from .io import check_out_path, refuse_same_file
         from .scenes import ConfigError, load_scene
         try:
             cfg = load_scene(args.config)
+            check_out_path(args.out, ConfigError)
+            refuse_same_file(args.out, {"--config": args.config}, ConfigError)
         except ConfigError as e:
             print(f"error: {e}", file=sys.stderr)
             return 2

@@ -9,16 +9,34 @@ from __future__ import annotations
 from pathlib import Path
 
 
-def read_section(path, name: str, error: type[Exception]):
-    """(section dict, extra cases dict) of the YAML file at ``path``."""
+def read_yaml(path, error: type[Exception], what: str):
+    """The parsed YAML document of the file at ``path``. A missing path, a directory, a binary or
+    unreadable file or bad YAML raise one one-line ``error`` starting with ``what``."""
     import yaml
     path = Path(path)
     if not path.exists():
-        raise error(f"--config = {str(path)!r}: file does not exist")
+        raise error(f"{what}: file does not exist")
+    if not path.is_file():
+        kind = "a directory" if path.is_dir() else "not a regular file"
+        raise error(f"{what}: is {kind}; allowed a YAML file")
     try:
-        doc = yaml.safe_load(path.read_text())
+        text = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError:
+        text = "\x00"
+    except OSError as e:
+        raise error(f"{what}: cannot be read ({e.strerror})") from None
+    if "\x00" in text:
+        raise error(f"{what}: is a binary file, not text; allowed a YAML file")
+    try:
+        return yaml.safe_load(text)
     except yaml.YAMLError as e:
-        raise error(f"--config = {str(path)!r}: not valid YAML ({e})") from None
+        raise error(f"{what}: not valid YAML ({' '.join(str(e).split())})") from None
+
+
+def read_section(path, name: str, error: type[Exception]):
+    """(section dict, extra cases dict) of the YAML file at ``path``."""
+    path = Path(path)
+    doc = read_yaml(path, error, f"--config = {str(path)!r}")
     if doc is None:
         return {}, {}
     if not isinstance(doc, dict):

@@ -47,6 +47,7 @@ import numpy as np
 
 from field_contract import FieldFileError, check_field_file, provenance_attrs, read_provenance
 
+from .io import check_out_path, refuse_same_file
 from .streaming_closure import add_steady_increment
 
 log = logging.getLogger("fluid_stage.field_swap")
@@ -85,6 +86,8 @@ def swap_mean(osc_src, mean_src, out) -> dict:
     """Write ``out``: the oscillation of ``osc_src`` with the period mean of ``mean_src``."""
     import netCDF4
     osc_src, mean_src, out = Path(osc_src), Path(mean_src), Path(out)
+    refuse_same_file(out, {"--oscillation": osc_src, "--mean": mean_src}, SwapError)
+    check_out_path(out, SwapError)
     try:
         sa = check_field_file(osc_src, require_cycle=True)
         sb = check_field_file(mean_src, require_cycle=True)
@@ -151,6 +154,8 @@ def keep_harmonics(src, out, n_keep: int) -> dict:
     src, out = Path(src), Path(out)
     if isinstance(n_keep, bool) or not isinstance(n_keep, int) or n_keep < 1:
         raise SwapError(f"keep-harmonics: --keep = {n_keep!r}: allowed an integer >= 1")
+    refuse_same_file(out, {"--in": src}, SwapError)
+    check_out_path(out, SwapError)
     try:
         summ = check_field_file(src, require_cycle=True)
     except FieldFileError as e:

@@ -49,7 +49,6 @@ import copy
 import json
 import logging
 import math
-import os
 import signal
 import sys
 import time as _time
@@ -277,10 +276,18 @@ def _grid_axis(lo, hi, step, name):
     return lo + step * np.arange(n)
 
 
-def paddle_height_gain(value, case_name: str) -> float:
+def paddle_height_gain(value, case_name: str, known_cases=None) -> float:
     """The wave-height calibration gain of ``case_name`` from ``flume.wavemaker.height_gain``:
-    a number for every case, or ``{case: number}`` (a case not named gets 1)."""
+    a number for every case, or ``{case: number}`` (a case not named gets 1; a name that is no
+    case of ``known_cases``, default ``case_name`` and the cases of config/cases.yaml, is
+    refused: a misspelt case would silently run uncalibrated)."""
     if isinstance(value, dict):
+        known = set(known_cases) if known_cases is not None else _default_case_names()
+        known.add(case_name)
+        for name in value:
+            if name not in known:
+                _err(f"flume.wavemaker.height_gain.{name} = {value[name]!r}: unknown case; "
+                     f"allowed case names: {', '.join(sorted(known, key=str))}")
         for name, v in value.items():
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0.5 <= v <= 2.0:
                 _err(f"flume.wavemaker.height_gain.{name} = {v!r}: allowed a number in "
@@ -289,8 +296,16 @@ def paddle_height_gain(value, case_name: str) -> float:
     return float(value)
 
 
-def make_plan(case_name: str, case: dict, section: dict | None) -> FlumePlan:
-    """Validate the section and the case; resolve every default. Raises FlumeConfigError."""
+def _default_case_names() -> set:
+    try:
+        return set(load_cases(None))
+    except AnalyticConfigError:
+        return set()
+
+
+def make_plan(case_name: str, case: dict, section: dict | None, known_cases=None) -> FlumePlan:
+    """Validate the section and the case; resolve every default. Raises FlumeConfigError.
+    ``known_cases``: the case names a per-case mapping may name (default: config/cases.yaml)."""
     try:
         sec = validate(dict(section or {}), FLUME_SCHEMA, "flume")
     except AnalyticConfigError as e:
@@ -315,7 +330,7 @@ def make_plan(case_name: str, case: dict, section: dict | None) -> FlumePlan:
         _err(f"flume.dp = {dp!r}: the depth h = {h} m is not a whole number of dp "
              f"({h / dp:.6g}); allowed dp = h/n")
     wm = sec["wavemaker"]
-    gain = paddle_height_gain(wm["height_gain"], case_name)
+    gain = paddle_height_gain(wm["height_gain"], case_name, known_cases)
     H_paddle = gain * H
     if not H_paddle < min(h, h_break):
         _err(f"flume.wavemaker.height_gain = {wm['height_gain']!r}: the paddle height "
@@ -665,7 +680,7 @@ def plan_from_args(config_path, case_name, overrides=None, cases_path=None) -> F
         case = wave_case(case_name, cases)
     except AnalyticConfigError as e:
         raise FlumeConfigError(str(e)) from None
-    return make_plan(case_name, case, section)
+    return make_plan(case_name, case, section, known_cases=cases)
 
 
 def _deep_update(base: dict, upd: dict) -> dict:
@@ -678,15 +693,9 @@ def _deep_update(base: dict, upd: dict) -> dict:
     return out
 
 
-def _check_out(out: Path):
-    if out.exists() and out.is_dir():
-        raise FlumeConfigError(f"--out = {str(out)!r}: is a directory; allowed a file path")
-    parent = out.parent if str(out.parent) else Path(".")
-    probe = parent
-    while not probe.exists():
-        probe = probe.parent
-    if not os.access(probe, os.W_OK):
-        raise FlumeConfigError(f"--out = {str(out)!r}: directory is not writable")
+def _check_out(out: Path, flag: str = "--out"):
+    from fluid_stage.io import check_out_path
+    check_out_path(out, FlumeConfigError, flag)
 
 
 def _setup_logging(level="INFO"):
@@ -709,7 +718,8 @@ def cli_run(argv=None) -> int:
     ap.add_argument("--threads", type=int, default=None)
     ap.add_argument("--spinup-periods", type=int, help="override flume.run.spinup_periods")
     ap.add_argument("--stored-periods", type=int, help="override flume.run.stored_periods")
-    ap.add_argument("--log-level", default="INFO")
+    ap.add_argument("--log-level", default="INFO",
+                    choices=["DEBUG", "INFO", "WARNING", "ERROR"])
     try:
         args = ap.parse_args(argv)
     except SystemExit as e:

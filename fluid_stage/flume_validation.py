@@ -343,6 +343,7 @@ def cli_validate(argv=None) -> int:
             ov.setdefault("run", {})["stored_periods"] = args.stored_periods
         try:
             F._check_out(out)
+            F._check_out(field, "--field-out")
             plan = F.plan_from_args(args.config, args.case, ov)
         except F.FlumeConfigError as e:
             print(f"error: {e}", file=sys.stderr)

@@ -12,6 +12,9 @@ inside the ``with`` block deletes the partial file (nothing that looks complete 
 from __future__ import annotations
 
 import json
+import os
+import tempfile
+from pathlib import Path
 
 import numpy as np
 
@@ -25,6 +28,46 @@ SNAPSHOT_VARS = (
     ("rho", "kg m-3", "SPH density", None),
     ("p", "Pa", "pressure (Tait equation of state, Eq. 10)", None),
 )
+
+
+def check_out_path(out, error: type[Exception], flag: str = "--out") -> Path:
+    """Refuse, before any work, an output path that cannot be written: an existing directory,
+    a path under a file, or a directory that cannot be written (checked by creating and at once
+    removing a temporary file in the nearest existing directory, so that it holds for root and
+    read-only or special file systems too). Raises ``error`` naming ``flag`` and the path."""
+    out = Path(out)
+    name = f"{flag} = {str(out)!r}"
+    if out.is_dir():
+        raise error(f"{name}: is a directory; allowed a file path")
+    probe = out.parent
+    while not probe.exists() and probe != probe.parent:
+        probe = probe.parent
+    if not probe.is_dir():
+        raise error(f"{name}: {str(probe)!r} is not a directory; allowed a file path in a "
+                    f"writable directory")
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=".write_probe_", dir=probe)
+    except OSError as e:
+        raise error(f"{name}: cannot write in {str(probe)!r} ({e.strerror}); allowed a file path "
+                    f"in a writable directory") from None
+    os.close(fd)
+    os.unlink(tmp)
+    return out
+
+
+def refuse_same_file(out, inputs: dict, error: type[Exception], flag: str = "--out"):
+    """Raise ``error`` when ``out`` is (resolves to, or is a hard link of) one of ``inputs``
+    ({flag: path}): writing it would overwrite that input."""
+    out = Path(out)
+    for in_flag, src in inputs.items():
+        src = Path(src)
+        try:
+            same = os.path.samefile(src, out)
+        except OSError:                   # one of them does not exist (yet)
+            same = src.resolve() == out.resolve()
+        if same:
+            raise error(f"{flag} = {str(out)!r}: the same file as {in_flag} = {str(src)!r}; "
+                        f"allowed an output path other than the input (it would be overwritten)")
 
 
 class ParticleWriter(AtomicNetCDF):

@@ -21,7 +21,7 @@ A scene file (see ``config/scenes/*.yaml``)::
       interval: 0.01           # s between particle snapshots
 
 Validation happens before anything is computed or written: an unknown key, a wrong type, a
-non-positive length or time, water outside the tank, coefsound < 5 or cfl >= 1 raise one
+non-positive length or time, a NaN or infinite number, water outside the tank, coefsound < 5 or cfl >= 1 raise one
 :class:`ConfigError` naming the key, the value and what is allowed.
 
 Particles sit at the centres of dp x dp squares: fluid at ((i+1/2) dp, (j+1/2) dp), so the
@@ -109,9 +109,27 @@ _TYPE_WORDS = {"number": "a number", "integer": "an integer", "string": "a strin
                "object": "a mapping", "array": "a list", "boolean": "true/false"}
 
 
+def _is_finite_number(checker, instance) -> bool:
+    """JSON-schema "number" for a scene: a finite int or float, never a bool, NaN or +-inf."""
+    if isinstance(instance, bool) or not isinstance(instance, (int, float)):
+        return False
+    return isinstance(instance, int) or math.isfinite(instance)
+
+
+def _scene_validator():
+    import jsonschema
+    checker = jsonschema.Draft7Validator.TYPE_CHECKER.redefine("number", _is_finite_number)
+    return jsonschema.validators.extend(jsonschema.Draft7Validator, type_checker=checker)(SCHEMA)
+
+
 def _describe_allowed(err) -> str:
     v, val = err.validator, err.validator_value
     if v == "type":
+        if isinstance(err.instance, float) and not math.isfinite(err.instance):
+            bounds = [f"{op} {err.schema[k]}" for k, op in (("exclusiveMinimum", ">"),
+                      ("minimum", ">="), ("exclusiveMaximum", "<"), ("maximum", "<="))
+                      if k in err.schema]
+            return " ".join(["a finite number"] + bounds)
         return _TYPE_WORDS.get(val, str(val))
     if v == "enum":
         return "one of " + ", ".join(repr(e) for e in val)
@@ -128,11 +146,9 @@ def _describe_allowed(err) -> str:
 
 def validate_scene(cfg, source="scene") -> dict:
     """Validate a scene mapping; return it with defaults filled in; raise ConfigError."""
-    import jsonschema
-
     if not isinstance(cfg, dict):
         raise ConfigError(f"{source}: the file must hold a mapping (got {type(cfg).__name__})")
-    validator = jsonschema.Draft7Validator(SCHEMA)
+    validator = _scene_validator()
     errors = sorted(validator.iter_errors(cfg), key=lambda e: (len(e.absolute_path), str(e.path)))
     for err in errors:
         path = ".".join(str(p) for p in err.absolute_path)
@@ -184,15 +200,10 @@ def validate_scene(cfg, source="scene") -> dict:
 
 def load_scene(path) -> dict:
     """Read and validate a scene YAML file (raises ConfigError)."""
-    import yaml
+    from .config_file import read_yaml
 
     path = Path(path)
-    if not path.exists():
-        raise ConfigError(f"config file {path}: does not exist")
-    try:
-        cfg = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as e:
-        raise ConfigError(f"config file {path}: not valid YAML ({e})") from None
+    cfg = read_yaml(path, ConfigError, f"config file {path}")
     return validate_scene(cfg, source=str(path))
 
 

@@ -227,8 +227,11 @@ def apply_closure(src, out, params: dict | None = None) -> dict:
     """Write ``out``: the field file ``src`` with the near-bed streaming closure (module
     docstring). Through ``<out>.part``, renamed once the result passes the contract checker."""
     import netCDF4
+    from fluid_stage.io import check_out_path, refuse_same_file
     p = validate_params(params)
     src, out = Path(src), Path(out)
+    refuse_same_file(out, {"--in": src}, ClosureError)
+    check_out_path(out, ClosureError)
     try:
         summ = check_field_file(src, require_cycle=True)
     except FieldFileError as e:

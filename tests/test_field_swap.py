@@ -138,3 +138,20 @@ def test_keep_harmonics_removes_a_known_second_harmonic(tmp_path):
     with pytest.raises(SwapError, match="needs at least 12"):
         keep_harmonics(with_2, tmp_path / "k5.nc", 5)
     assert not list(tmp_path.glob("k0.nc*")) and not list(tmp_path.glob("k5.nc*"))
+
+
+def test_out_that_is_an_input_is_refused_and_the_input_untouched(pair, tmp_path, capsys):
+    import shutil
+    _, a0, b0 = pair
+    a, b = shutil.copy(a0, tmp_path / "a.nc"), shutil.copy(b0, tmp_path / "b.nc")
+    data = {p: open(p, "rb").read() for p in (a, b)}
+    for argv, flag, src in [
+            (["swap-mean", "--oscillation", a, "--mean", b, "--out", a], "--oscillation", a),
+            (["swap-mean", "--oscillation", a, "--mean", b, "--out", b], "--mean", b),
+            (["keep-harmonics", "--in", a, "--keep", "1", "--out", a], "--in", a)]:
+        assert main([str(v) for v in argv]) == 2
+        err = capsys.readouterr().err
+        assert err.count("error:") == 1, err
+        assert f"--out = {str(src)!r}: the same file as {flag} = {str(src)!r}" in err, err
+    assert all(open(p, "rb").read() == d for p, d in data.items())
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.nc", "b.nc"]

@@ -5,6 +5,7 @@ theory for the evanescent modes (Dean & Dalrymple 1991 §6.3: w^2 = -g k_n tan(k
 No SPH time stepping here (fast).
 """
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -94,12 +95,21 @@ def test_particles_fill_the_flume_and_the_piston_is_body_0():
     ({"wavemaker": {"height_gain": {"xie1": "big"}}}, "xie1",
      "flume.wavemaker.height_gain.xie1 = 'big'"),
     ({"wavemaker": {"height_gain": 1.5}}, "steep", "the paddle height 1.5 H"),   # > Miche
+    ({"wavemaker": {"height_gain": {"xie9": 1.1}}}, "xie1",         # a case that does not exist
+     "flume.wavemaker.height_gain.xie9 = 1.1: unknown case; allowed case names: bad_H, steep, "
+     "xie1, xie2, xie3, xie4"),
+    ({"dp": float("nan")}, "xie1", "flume.dp = nan"),                # non-finite numbers
+    ({"grid": {"x_min": float("inf")}}, "xie1", "flume.grid.x_min = inf"),
+    ({"wavemaker": {"height_gain": {"xie1": float("nan")}}}, "xie1",
+     "flume.wavemaker.height_gain.xie1 = nan"),
+    ({"probes": [[float("nan"), 0.01]]}, "xie1", "flume.probes[0] = [nan, 0.01]"),
 ])
 def test_bad_input_one_clear_error_naming_the_key(section, case, fragment):
     extra = {"bad_H": {"T": 1.17, "H": 0.35, "h": 0.30}, "steep": {"T": 1.17, "H": 0.15, "h": 0.30}}
     with pytest.raises(F.FlumeConfigError) as e:
         from fluid_stage.analytic import load_cases, wave_case
-        F.make_plan(case, wave_case(case, load_cases(None, extra)), section)
+        cases = load_cases(None, extra)
+        F.make_plan(case, wave_case(case, cases), section, known_cases=cases)
     assert fragment in str(e.value)
     assert "allowed" in str(e.value)
 
@@ -170,3 +180,36 @@ def test_height_gain_drives_the_paddle_for_gain_times_H_and_keeps_the_case_H():
     assert math.isclose(_plan("xie4", **mapped).paddle_H, cal.paddle_H, rel_tol=1e-12)
     assert _plan("xie1", **mapped).paddle_H == _plan("xie1").H
     assert _plan("xie1", **mapped).section["wavemaker"]["height_gain"] == 1.0
+
+
+def test_cli_refuses_unknown_gain_case_log_level_bad_config_and_out(tmp_path, capsys):
+    out = tmp_path / "sub" / "f.nc"
+    cfg = tmp_path / "c.yaml"
+    cfg.write_text(yaml.safe_dump({"flume": {"wavemaker": {"height_gain": {"xie9": 1.1}}}}))
+    assert F.cli_run(["--config", str(cfg), "--case", "xie1", "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("error:") == 1 and "height_gain.xie9 = 1.1: unknown case" in err
+    assert "xie1, xie2, xie3, xie4" in err
+    # a case added by the config's own cases: is a known case
+    cfg.write_text(yaml.safe_dump({"flume": {"wavemaker": {"height_gain": {"mine": 1.1}},
+                                             "run": {"frames_per_period": 5}},
+                                   "cases": {"mine": {"T": 1.17, "H": 0.05, "h": 0.30}}}))
+    assert F.cli_run(["--config", str(cfg), "--case", "xie1", "--out", str(out)]) == 2
+    assert "coarser than T/10" in capsys.readouterr().err      # got past the gain check
+    assert F.cli_run(["--case", "xie1", "--log-level", "FOO", "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "--log-level" in err and "'FOO'" in err and "'INFO'" in err
+    binary = tmp_path / "field.nc"
+    binary.write_bytes(b"\x89HDF\r\n\x1a\n\x00\x00\xff\xfe" * 8)
+    for bad, word in [(tmp_path, "is a directory"), (binary, "is a binary file")]:
+        assert F.cli_run(["--config", str(bad), "--case", "xie1", "--out", str(out)]) == 2
+        err = capsys.readouterr().err
+        assert err.count("error:") == 1 and f"--config = {str(bad)!r}: {word}" in err, err
+    outdir = tmp_path / "outdir"
+    outdir.mkdir()
+    for bad, word in [(outdir, "is a directory"), (Path("/proc/nope/x.nc"), "cannot write in")]:
+        assert F.cli_run(["--case", "xie1", "--out", str(bad)]) == 2
+        err = capsys.readouterr().err
+        assert f"--out = {str(bad)!r}: {word}" in err, err
+    assert not (tmp_path / "sub").exists() and list(outdir.iterdir()) == []
+    assert not list(tmp_path.glob("*.part"))

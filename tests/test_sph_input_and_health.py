@@ -145,3 +145,78 @@ def test_failed_run_leaves_no_file(tmp_path):
     with pytest.raises(HealthError):
         run_scene(cfg, out, threads=1)
     assert not out.exists() and not list(tmp_path.glob("fail.nc*"))
+
+
+# ---- bad input found in review: non-finite numbers, --out, --config, --max-steps ------------
+@pytest.mark.parametrize("path,value,shown", [
+    ("solver.t_end", float("nan"), "nan"), ("geometry.dp", float("nan"), "nan"),
+    ("physics.nu0", float("inf"), "inf"), ("output.interval", float("-inf"), "-inf"),
+    ("geometry.tank_length", float("inf"), "inf"), ("solver.cfl", float("nan"), "nan"),
+])
+def test_non_finite_numbers_are_refused(path, value, shown):
+    with pytest.raises(ConfigError) as e:
+        validate_scene(_with(path, value))
+    msg = str(e.value)
+    assert f"'{path}' = {shown}" in msg and "allowed a finite number" in msg, msg
+
+
+def _scene_cli(args, capsys):
+    from fluid_stage.cli import main
+    rc = main(["run"] + [str(a) for a in args])
+    return rc, capsys.readouterr().err
+
+
+def test_nan_t_end_through_cli_writes_nothing(tmp_path, capsys):
+    cfg_file = tmp_path / "nan.yaml"
+    cfg_file.write_text(yaml.safe_dump(_with("solver.t_end", float("nan"))))
+    out = tmp_path / "out.nc"
+    rc, err = _scene_cli(["--config", cfg_file, "--out", out, "--max-steps", 2], capsys)
+    assert rc == 2 and err.count("error:") == 1
+    assert "solver.t_end" in err and "nan" in err and "finite" in err
+    assert not list(tmp_path.glob("out.nc*"))
+
+
+def test_bad_out_refused_before_any_work(tmp_path, capsys):
+    cfg_file = ROOT / "config" / "scenes" / "dambreak_coarse.yaml"
+    a_file = tmp_path / "a_file"
+    a_file.write_text("x")
+    outdir = tmp_path / "outdir"
+    outdir.mkdir()
+    for out, words in [(outdir, ["is a directory"]),
+                       (Path("/proc/nope/x.nc"), ["cannot write in '/proc'"]),
+                       (a_file / "x.nc", ["is not a directory"]),
+                       (cfg_file, ["the same file as --config"])]:
+        before = sorted(tmp_path.rglob("*"))
+        rc, err = _scene_cli(["--config", cfg_file, "--out", out, "--max-steps", 1], capsys)
+        assert rc == 2 and err.count("error:") == 1, err
+        assert f"--out = {str(out)!r}" in err and "allowed" in err, err
+        for w in words:
+            assert w in err, (w, err)
+        assert sorted(tmp_path.rglob("*")) == before
+        assert not Path(str(out) + ".part").exists() and not Path(str(outdir) + ".part").exists()
+    assert list(outdir.iterdir()) == []
+
+
+def test_config_directory_or_binary_is_one_clear_error(tmp_path, capsys):
+    binary = tmp_path / "field.nc"
+    binary.write_bytes(b"\x89HDF\r\n\x1a\n\x00\x00\xff\xfe" * 8)
+    out = tmp_path / "out.nc"
+    for cfg, word in [(tmp_path, "is a directory"), (binary, "is a binary file")]:
+        with pytest.raises(ConfigError, match=word) as e:
+            load_scene(cfg)
+        assert str(cfg) in str(e.value) and "\n" not in str(e.value)
+        rc, err = _scene_cli(["--config", cfg, "--out", out], capsys)
+        assert rc == 2 and err.count("error:") == 1 and str(cfg) in err and word in err, err
+    assert not list(tmp_path.glob("out.nc*"))
+
+
+@pytest.mark.parametrize("value", ["-5", "0", "two"])
+def test_max_steps_below_one_is_refused(tmp_path, capsys, value):
+    out = tmp_path / "out.nc"
+    with pytest.raises(SystemExit) as e:
+        _scene_cli(["--config", ROOT / "config" / "scenes" / "dambreak_coarse.yaml", "--out", out,
+                    "--max-steps", value], capsys)
+    assert e.value.code == 2
+    err = capsys.readouterr().err
+    assert f"--max-steps = {value!r}: allowed an integer >= 1" in err, err
+    assert not list(tmp_path.glob("out.nc*"))

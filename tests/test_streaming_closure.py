@@ -244,3 +244,18 @@ def test_cli_refuses_foreign_and_closed_files_and_writes_nothing(tmp_path, capsy
     assert fluid_main(["streaming-closure", "--in", str(out), "--out", str(again)]) == 2
     assert "already carries the streaming closure" in capsys.readouterr().err
     assert not again.exists()
+
+
+def test_cli_refuses_out_that_is_the_input_and_leaves_it_untouched(tmp_path, capsys):
+    raw = _analytic(tmp_path)
+    data = raw.read_bytes()
+    (tmp_path / "sub").mkdir()
+    for out in (raw, tmp_path / "sub" / ".." / raw.name):     # the same file by another name
+        assert fluid_main(["streaming-closure", "--in", str(raw), "--out", str(out)]) == 2
+        err = capsys.readouterr().err
+        assert err.count("error:") == 1 and f"--out = {str(out)!r}" in err, err
+        assert f"the same file as --in = {str(raw)!r}" in err and "allowed" in err
+    assert raw.read_bytes() == data and not list(tmp_path.glob("*.part"))
+    with pytest.raises(SC.ClosureError, match="is a directory"):
+        SC.apply_closure(raw, tmp_path / "sub")
+    assert list((tmp_path / "sub").iterdir()) == [] and not list(tmp_path.glob("*.part"))
