@@ -41,6 +41,9 @@ REQUIRED_ATTRS = REQUIRED_CASE_ATTRS + (
 )
 FIELD_VARS = ("u", "w", "fluid_fraction")
 CYCLE_VARS = ("u_cycle", "w_cycle")
+# the units the checker requires, spelt as FieldWriter writes them (the cycle's where present)
+UNITS = {"time": "s", "x": "m", "z": "m", "u": "m s-1", "w": "m s-1", "fluid_fraction": "1",
+         "u_cycle": "m s-1", "w_cycle": "m s-1"}
 SOURCES = ("wcsph", "analytic")
 
 
@@ -336,13 +339,15 @@ def check_field_file(path, require_cycle: bool = False) -> dict:
             d = np.diff(arr)
             if np.max(np.abs(d - d.mean())) > 1e-6 * max(abs(d.mean()), 1e-12) + 1e-9:
                 fail(f"coordinate {nm} is not a regular grid")
-        for nm in ("units",):
-            for c in ("time", "x", "z"):
-                if nm not in ds[c].ncattrs():
-                    fail(f"coordinate {c} has no units attribute")
-        for name in FIELD_VARS:
-            if ds[name].units != ("1" if name == "fluid_fraction" else "m s-1"):
-                fail(f"variable {name} has units {ds[name].units!r}")
+        for name, want in UNITS.items():
+            if name not in ds.variables:
+                continue                 # a missing required variable was refused above
+            what = "coordinate" if name in ("time", "x", "z") else "variable"
+            units = getattr(ds[name], "units", None)
+            if units is None:
+                fail(f"{what} {name} has no units attribute; allowed: units = {want!r}")
+            if units != want:
+                fail(f"{what} {name} has units {units!r}; allowed: {want!r}")
         # sample frames: first, middle, last (whole frames are read by the sediment stage)
         for i in sorted({0, t.size // 2, t.size - 1}):
             for name in FIELD_VARS:

@@ -67,6 +67,10 @@ def main(argv=None):
     from .config import ConfigError, load
     from .engine import HealthError
     try:
+        if a.cmd in ("bed", "run"):
+            # the output before anything is read or computed; run() checks --fluid and --bed
+            from .io import check_output_path
+            check_output_path(a.out, {"--config": a.config})
         if a.cmd == "bed":
             from .run import prepare_bed
             prepare_bed(load(a.config), a.out, a.threads)

@@ -26,6 +26,24 @@ class ConfigError(ValueError):
 POS = {"type": "number", "exclusiveMinimum": 0}
 NONNEG = {"type": "number", "minimum": 0}
 
+
+def _finite_number(checker, instance):
+    """JSON-schema type "number" without NaN and ±inf: YAML's .nan and .inf are floats, and
+    jsonschema's bounds let them through (NaN compares false to every bound, inf passes a minimum).
+    An integer too large for a float64 is not finite either (the solvers compute in float64)."""
+    if not jsonschema.Draft7Validator.TYPE_CHECKER.is_type(instance, "number"):
+        return False
+    try:
+        return math.isfinite(instance)
+    except OverflowError:
+        return False
+
+
+# Draft 7 with finite numbers only (every "number" of SCHEMA is a physical value or an interval)
+_Validator = jsonschema.validators.extend(
+    jsonschema.Draft7Validator,
+    type_checker=jsonschema.Draft7Validator.TYPE_CHECKER.redefine("number", _finite_number))
+
 SCHEMA = {
     "type": "object",
     "additionalProperties": False,
@@ -117,8 +135,12 @@ SCHEMA = {
                     "seed": {"type": "integer", "minimum": 0, "default": 1,
                              "description": "seed of the counter-based normal numbers"},
                 }},
-            "case": {"type": "object", "default": {}, "properties": {
-                "T": POS, "H": POS, "h": POS}},
+            "case": {"type": "object", "additionalProperties": False, "default": {},
+                     "description": "the wave case the fluid file must have been made for "
+                                    "(field_contract.check_case_matches); {}: not checked",
+                     "properties": {"T": {**POS, "description": "wave period [s]"},
+                                    "H": {**POS, "description": "wave height [m]"},
+                                    "h": {**POS, "description": "still water depth [m]"}}},
         }},
         "freeze": {"type": "object", "additionalProperties": False, "default": {}, "properties": {
             "enabled": {"type": "boolean", "default": False,
@@ -164,7 +186,7 @@ def _fill_defaults(schema, cfg):
 def validate(cfg: dict) -> dict:
     """Fill defaults and validate; raise ConfigError naming key, value and what is allowed."""
     cfg = copy.deepcopy(cfg or {})
-    v = jsonschema.Draft7Validator(SCHEMA)
+    v = _Validator(SCHEMA)
     errors = sorted(v.iter_errors(cfg), key=lambda e: list(e.absolute_path))
     if errors:
         e = errors[0]
@@ -172,15 +194,23 @@ def validate(cfg: dict) -> dict:
         sch = e.schema
         if e.validator == "additionalProperties":
             allowed = sorted(sch.get("properties", {}))
-            raise ConfigError(f"config: {e.message}; allowed keys at {key}: {allowed}")
+            extra = sorted((k for k in e.instance if k not in sch.get("properties", {})), key=str)
+            name = str(extra[0]) if key == "<top>" else f"{key}.{extra[0]}"
+            raise ConfigError(f"config key {name} = {e.instance[extra[0]]!r} is not allowed: "
+                              f"unknown key ({e.message}); allowed keys at "
+                              f"{'the top level' if key == '<top>' else key}: {allowed}")
         allowed = []
         for s in ([sch] + sch.get("oneOf", [])):
+            bounds = []
             if "exclusiveMinimum" in s:
-                allowed.append(f"a number > {s['exclusiveMinimum']}")
+                bounds.append(f"> {s['exclusiveMinimum']}")
             if "minimum" in s:
-                allowed.append(f"a number >= {s['minimum']}")
+                bounds.append(f">= {s['minimum']}")
             if "maximum" in s:
-                allowed.append(f"<= {s['maximum']}")
+                bounds.append(f"<= {s['maximum']}")
+            if s.get("type") in ("number", "integer") or bounds:
+                kind = "an integer" if s.get("type") == "integer" else "a finite number"
+                allowed.append(f"{kind} {' and '.join(bounds)}" if bounds else kind)
             if "enum" in s:
                 allowed.append(f"one of {s['enum']}")
             if s.get("type") == "null":
@@ -209,10 +239,17 @@ def validate(cfg: dict) -> dict:
 
 def load(path) -> dict:
     path = Path(path)
+    if path.is_dir():
+        raise ConfigError(f"config file {path}: is a directory; allowed: a YAML file")
     try:
-        raw = yaml.safe_load(path.read_text()) or {}
+        raw = yaml.safe_load(path.read_text(encoding="utf-8")) or {}
     except FileNotFoundError:
         raise ConfigError(f"config file {path}: does not exist") from None
+    except UnicodeDecodeError as e:
+        raise ConfigError(f"config file {path}: not a text (UTF-8 YAML) file ({e.reason} at byte "
+                          f"{e.start}); allowed: a YAML file") from None
+    except OSError as e:
+        raise ConfigError(f"config file {path}: cannot be read ({e.strerror or e})") from None
     except yaml.YAMLError as e:
         raise ConfigError(f"config file {path}: not valid YAML ({e})") from None
     if not isinstance(raw, dict):

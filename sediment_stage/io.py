@@ -43,6 +43,41 @@ def _set_attrs(ds, attrs):
         ds.setncattr(k, v)
 
 
+def check_output_path(out, inputs=None, option="--out"):
+    """Refuse an output path that could only fail or do harm after the compute (DESIGN §8):
+    an existing directory, a parent that is not a directory or cannot be written in, or a path
+    that is one of the inputs (``inputs`` maps an option name to its path). Creates nothing: the
+    writers make a missing parent themselves; here only its nearest existing ancestor is probed."""
+    import tempfile
+    out = Path(out)
+    if out.is_dir():
+        raise ConfigError(f"{option} {out}: is an existing directory; allowed: a file path "
+                          f"(e.g. {out / 'out.nc'})")
+    for name, path in (inputs or {}).items():
+        if path is None:
+            continue
+        path = Path(path)
+        same = out.resolve() == path.resolve()
+        if not same and out.exists() and path.exists():
+            same = os.path.samefile(out, path)
+        if same:
+            raise ConfigError(f"{option} {out}: is the input {name} {path}; allowed: a path other "
+                              f"than the inputs (the output would overwrite it)")
+    anc = out.resolve().parent
+    while not anc.exists() and anc != anc.parent:
+        anc = anc.parent
+    if not anc.is_dir():
+        raise ConfigError(f"{option} {out}: {anc} is not a directory; allowed: a path whose "
+                          f"parent is (or can be made) a writable directory")
+    try:
+        with tempfile.TemporaryFile(dir=anc, prefix=f".{out.name}.", suffix=".probe"):
+            pass
+    except OSError as e:
+        what = "its parent" if anc == out.resolve().parent else f"its parent's ancestor {anc}"
+        raise ConfigError(f"{option} {out}: cannot create a file in {what} ({e.strerror or e}); "
+                          f"allowed: a path in a writable directory") from None
+
+
 def write_bed(path, x, z, diameter, fixed, attrs, config):
     path = Path(path)
     tmp = path.with_name(path.name + ".part")

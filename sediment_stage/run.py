@@ -41,7 +41,7 @@ from ._jit import set_threads
 from .config import ConfigError
 from .engine import FluidParams
 from .forcing import FluidSource
-from .io import SedimentWriter, read_bed, write_bed
+from .io import SedimentWriter, check_output_path, read_bed, write_bed
 from .similarity import bed_clock_factor, effective_parameters
 
 log = logging.getLogger("sediment_stage")
@@ -49,6 +49,7 @@ log = logging.getLogger("sediment_stage")
 
 def prepare_bed(cfg, out, threads=1):
     out = Path(out)
+    check_output_path(out)                 # before the settling, not at its rename
     set_threads(threads)
     s, info = bedmod.settle(cfg, threads=threads,
                             progress_interval=cfg["output"]["progress_interval"])
@@ -119,6 +120,7 @@ def run(cfg, fluid_path, bed_path, out, threads=1, resume=False, extend_from=Non
     out = Path(out)
     g, fl, o = cfg["grain"], cfg["fluid"], cfg["output"]
     # --- all input checks before any compute or write
+    check_output_path(out, {"--fluid": fluid_path, "--bed": bed_path})
     bedd = read_bed(bed_path, grain_diameter=g["diameter"])
     a = bedd["attrs"]
     src = FluidSource(fluid_path, cfg, float(a["bed_x0"]), float(a["bed_x1"]), g["diameter"])
@@ -253,20 +255,21 @@ def run(cfg, fluid_path, bed_path, out, threads=1, resume=False, extend_from=Non
     finally:
         src.close()
         if ok:
+            # the run's cost in solver terms, from t = 0 (a resumed or extended run counts what it
+            # continues): a DEM user's first question about a slow run is how often the list rebuilt
+            writer.set_attrs({"n_steps": int(s.step), "n_verlet_rebuilds": int(s.n_rebuilds),
+                              "steps_per_verlet_rebuild": float(s.step / max(s.n_rebuilds, 1))})
+            created = str(writer.ds.getncattr("created"))
+            writer.close()                       # renames the .part onto out
+            # only now the final state, for --extend-from (a restart beside a failed rename would
+            # belong to no file); tied to this output by its creation stamp
             restart = out.with_name(out.name + ".restart.npz")
             if o["restart"]:
-                # the final state, for --extend-from; tied to this output by its creation stamp
-                created = str(writer.ds.getncattr("created"))
                 _write_checkpoint(restart, s, k_snap, k_diag, chash, ihash, cfg,
                                   sans_duration=config_sans_duration(cfg), created=created,
                                   snap_every=snap_every, freeze=int(fz["enabled"]))
             elif restart.exists():
                 restart.unlink()                 # a previous run's: it would not match this one
-            # the run's cost in solver terms, from t = 0 (a resumed or extended run counts what it
-            # continues): a DEM user's first question about a slow run is how often the list rebuilt
-            writer.set_attrs({"n_steps": int(s.step), "n_verlet_rebuilds": int(s.n_rebuilds),
-                              "steps_per_verlet_rebuild": float(s.step / max(s.n_rebuilds, 1))})
-            writer.close()
             if ckpt.exists():
                 ckpt.unlink()
         else:

@@ -473,3 +473,124 @@ def test_the_stage_cli_refuses_a_thread_count_below_one(value, tmp_path):
     assert r.returncode == 2
     assert re.search(r"--threads: .*allowed: an integer >= 1", r.stderr), r.stderr
     assert not (tmp_path / "bed.nc").exists()
+
+
+# --- non-finite numbers, unknown case keys, unreadable configs, bad --out (bad input, DESIGN §8)
+@pytest.mark.parametrize("cfg, key, value", [
+    ({"grain": {"diameter": float("nan")}}, "grain.diameter", "nan"),
+    ({"fluid": {"duration": float("inf")}}, "fluid.duration", "inf"),
+    ({"contact": {"poisson": float("nan")}}, "contact.poisson", "nan"),
+    ({"fluid": {"rho": float("nan")}}, "fluid.rho", "nan"),
+    ({"health": {"max_overlap": float("inf")}}, "health.max_overlap", "inf"),
+    ({"contact": {"stiffness_normal": float("-inf")}}, "contact.stiffness_normal", "-inf"),
+    ({"fluid": {"t_start": float("nan")}}, "fluid.t_start", "nan"),
+    ({"output": {"sections": [0.02, float("inf")]}}, "output.sections.1", "inf"),
+])
+def test_non_finite_numbers_are_refused_by_the_config(cfg, key, value):
+    """NaN and ±inf passed the schema's bounds (NaN compares false to each, inf passes a minimum):
+    a traceback, a health error blaming dt, or a silently disabled overlap guard."""
+    with pytest.raises(ConfigError, match=rf"^config key {re.escape(key)} = {value} is not "
+                                          rf"allowed: a finite number"):
+        config.validate(cfg)
+
+
+@pytest.mark.parametrize("cmd", ["bed", "run"])
+def test_cli_refuses_a_yaml_nan_with_one_line(files, tmp_path, cmd):
+    (tmp_path / "nan.yaml").write_text("grain: {diameter: .nan}\n")
+    args = ["--fluid", str(files / "fluid.nc"), "--bed", str(files / "bed.nc")] if cmd == "run" else []
+    r = subprocess.run([sys.executable, "-m", "sediment_stage", cmd, "--config",
+                        str(tmp_path / "nan.yaml"), *args, "--out", str(tmp_path / "o.nc")],
+                       capture_output=True, text=True)
+    assert r.returncode == 2
+    assert r.stderr.strip() == ("error: config key grain.diameter = nan is not allowed: a finite "
+                                "number > 0 (model grain diameter D [m])")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["nan.yaml"]
+
+
+def test_an_unknown_key_in_fluid_case_is_refused():
+    """A misspelt case key silently skipped the fluid file's case check."""
+    with pytest.raises(ConfigError, match=r"^config key fluid\.case\.HH = 3 is not allowed: unknown "
+                                          r"key .*allowed keys at fluid\.case: \['H', 'T', 'h'\]"):
+        config.validate({"fluid": {"case": {"T": 1.0, "HH": 3}}})
+    assert config.validate({"fluid": {"case": {"T": 1.0, "H": 0.05, "h": 0.3}}})["fluid"]["case"]
+
+
+@pytest.mark.parametrize("kind", ["directory", "binary"])
+def test_cli_config_that_is_a_directory_or_binary_is_one_line(tmp_path, kind):
+    cfg = tmp_path / "cfg"
+    if kind == "directory":
+        cfg.mkdir()
+        match = rf"error: config file {cfg}: is a directory"
+    else:
+        cfg.write_bytes(bytes(range(256)))
+        match = rf"error: config file {cfg}: not a text \(UTF-8 YAML\) file"
+    r = subprocess.run([sys.executable, "-m", "sediment_stage", "bed", "--config", str(cfg),
+                        "--out", str(tmp_path / "b.nc")], capture_output=True, text=True)
+    assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1
+    assert re.match(match, r.stderr.strip()), r.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["cfg"]
+
+
+def _cli(files, cmd, out, fluid=None, bed=None):
+    args = (["--config", str(files / "run.yaml"), "--fluid", str(fluid or files / "fluid.nc"),
+             "--bed", str(bed or files / "bed.nc")] if cmd == "run"
+            else ["--config", str(files / "bed.yaml")])
+    return subprocess.run([sys.executable, "-m", "sediment_stage", cmd, *args, "--out", str(out)],
+                          capture_output=True, text=True)
+
+
+@pytest.mark.parametrize("cmd", ["bed", "run"])
+def test_cli_refuses_an_out_that_is_a_directory_or_unwritable_before_any_compute(files, tmp_path,
+                                                                                cmd):
+    """An existing directory as --out ran the whole simulation, then failed at the rename, leaving
+    <out>.part and a restart file; an uncreatable parent was a FileNotFoundError traceback."""
+    outdir = tmp_path / "outdir"
+    outdir.mkdir()
+    r = _cli(files, cmd, outdir)
+    assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1, r.stderr
+    assert r.stderr.startswith(f"error: --out {outdir}: is an existing directory")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["outdir"] and not any(outdir.iterdir())
+    r = _cli(files, cmd, "/proc/nope/x.nc")
+    assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1, r.stderr
+    assert r.stderr.startswith("error: --out /proc/nope/x.nc: cannot create a file in")
+    parent_file = tmp_path / "plain"
+    parent_file.write_text("x")
+    r = _cli(files, cmd, parent_file / "x.nc")
+    assert r.returncode == 2 and f"{parent_file} is not a directory" in r.stderr
+    assert parent_file.read_text() == "x"
+    with pytest.raises(ConfigError, match="is an existing directory"):     # the library call too
+        if cmd == "bed":
+            runmod.prepare_bed(config.validate(BED), outdir)
+        else:
+            runmod.run(config.validate(RUN), files / "fluid.nc", files / "bed.nc", outdir)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["outdir", "plain"]
+
+
+@pytest.mark.parametrize("which", ["fluid", "bed", "config"])
+def test_cli_refuses_an_out_that_is_one_of_its_inputs(files, tmp_path, which):
+    """run --out f.nc --fluid f.nc overwrote its input."""
+    src = {"fluid": files / "fluid.nc", "bed": files / "bed.nc", "config": files / "run.yaml"}[which]
+    same = tmp_path / src.name
+    shutil.copyfile(src, same)
+    before = same.read_bytes()
+    kw = {which: same} if which != "config" else {}
+    if which == "config":
+        r = subprocess.run([sys.executable, "-m", "sediment_stage", "run", "--config", str(same),
+                            "--fluid", str(files / "fluid.nc"), "--bed", str(files / "bed.nc"),
+                            "--out", str(same)], capture_output=True, text=True)
+    else:
+        r = _cli(files, "run", tmp_path / "." / same.name, **kw)     # another spelling of it
+    assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1, r.stderr
+    assert f"is the input --{which} {same}" in r.stderr, r.stderr
+    assert same.read_bytes() == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == [same.name]
+
+
+def test_restart_file_is_written_only_after_the_output_is_renamed(files, tmp_path, monkeypatch):
+    def failing_close(self):
+        self.ds.close()
+        raise OSError("rename failed")
+    monkeypatch.setattr(io.SedimentWriter, "close", failing_close)
+    with pytest.raises(OSError, match="rename failed"):
+        runmod.run(config.validate(RUN), files / "fluid.nc", files / "bed.nc", tmp_path / "s.nc")
+    assert not (tmp_path / "s.nc.restart.npz").exists() and not (tmp_path / "s.nc").exists()

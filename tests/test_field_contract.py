@@ -84,3 +84,32 @@ def test_provenance_records_the_environment_and_downstream_records_carry_it(tmp_
     _write(p, **{k: v for k, v in a.items() if k != "Conventions"})
     rec = read_provenance(p)
     assert json.loads(rec["environment_json"]) == env and rec["stage"] == "test"
+
+
+@pytest.mark.parametrize("name, units, match", [
+    ("u", None, r"variable u has no units attribute; allowed: units = 'm s-1'"),
+    ("fluid_fraction", None, r"variable fluid_fraction has no units attribute"),
+    ("x", None, r"coordinate x has no units attribute; allowed: units = 'm'"),
+    ("x", "km", r"coordinate x has units 'km'; allowed: 'm'"),
+    ("z", "cm", r"coordinate z has units 'cm'; allowed: 'm'"),
+    ("time", "seconds since 2000-01-01", r"coordinate time has units 'seconds since 2000-01-01'; "
+                                         r"allowed: 's'"),
+    ("w", "m/s", r"variable w has units 'm/s'; allowed: 'm s-1'"),
+    ("u_cycle", "cm s-1", r"variable u_cycle has units 'cm s-1'; allowed: 'm s-1'"),
+    ("w_cycle", None, r"variable w_cycle has no units attribute"),
+])
+def test_checker_requires_the_contract_units(tmp_path, name, units, match):
+    """A variable without units was an AttributeError in every consumer, and the coordinates'
+    units were only required to exist: each is one FieldFileError naming the file and variable."""
+    import netCDF4
+    p = tmp_path / "f.nc"
+    _write(p)
+    check_field_file(p, require_cycle=True)      # the writer's spellings pass
+    with netCDF4.Dataset(p, "a") as ds:
+        if units is None:
+            ds[name].delncattr("units")
+        else:
+            ds[name].units = units
+    with pytest.raises(FieldFileError, match=rf"fluid field file {p}: {match}"):
+        check_field_file(p)
+    assert sorted(f.name for f in tmp_path.iterdir()) == ["f.nc"]
