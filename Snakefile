@@ -2,7 +2,7 @@
 #
 #   snakemake --profile profiles/default                        # default: config/config.yaml
 #   snakemake --profile profiles/default --configfile config/paper.yaml
-#   snakemake --profile profiles/slurm --configfile config/paper.yaml   (cluster)
+#   snakemake --profile profiles/slurm --workflow-profile none --configfile config/paper.yaml   (cluster)
 #   snakemake --report report.html
 #
 # Each solver rule gets its stage's config section through params (a changed parameter reruns
@@ -14,7 +14,18 @@ from pathlib import Path
 from snakemake.utils import validate
 
 configfile: "config/config.yaml"
-validate(config, "config/schema/config.schema.yaml")
+try:
+    validate(config, "config/schema/config.schema.yaml")
+except WorkflowError as e:
+    # one line naming the key, the value and the rule broken (snakemake's own message goes on to
+    # print the whole schema and the whole config, ~950 lines)
+    _v = e.__context__            # validate() raises from inside its `except ValidationError`
+    if not (hasattr(_v, "absolute_path") and hasattr(_v, "message")):
+        raise
+    _key = ".".join(str(p) for p in _v.absolute_path) or "(top level)"
+    _spath = "".join(f"[{p!r}]" for p in list(_v.absolute_schema_path)[:-1]) or "(top level)"
+    raise WorkflowError(f"config key {_key}: {_v.message} (config/schema/config.schema.yaml, "
+                        f"schema path {_spath})") from None
 
 include: "rules/common.smk"
 include: "rules/stages.smk"

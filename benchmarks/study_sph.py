@@ -80,17 +80,47 @@ def _failure(exc) -> dict:
                 guard=type(exc).__name__, diagnostic=str(exc))
 
 
-def run_flume_point(spec: dict, threads=1, keep=None) -> dict:
-    """A standing-wave or stability point: run the flume, score it from its field file."""
+def flume_point_plan(spec: dict):
+    """The flume plan of a standing-wave or stability point (validated; no compute)."""
     from fluid_stage import flume as F
-    from fluid_stage.flume_validation import analyse
     periods = int(spec.get("periods", 9))
     spinup = int(spec.get("spinup", max(periods - 3, 0)))
     fpp = int(spec.get("frames_per_period", 25))
     over = _merge(nested(spec.get("set", {})),
                   {"run": {"spinup_periods": spinup, "stored_periods": periods - spinup,
                            "frames_per_period": fpp}, "progress_interval_s": 30.0})
-    plan = F.plan_from_args(str(F.DEFAULT_CONFIG_PATH), spec.get("case", "xie1"), over)
+    return F.plan_from_args(str(F.DEFAULT_CONFIG_PATH), spec.get("case", "xie1"), over)
+
+
+def dambreak_point_config(spec: dict) -> dict:
+    """The validated scene config of a dam-break point (no compute)."""
+    from fluid_stage.scenes import load_scene, validate_scene
+    cfg = load_scene(ROOT / "config" / "scenes" / "dambreak_validation.yaml")
+    a = cfg["geometry"]["water_width"]
+    cfg["geometry"]["dp"] = a / int(spec.get("particles_across", 20))
+    return validate_scene(_merge(cfg, nested(spec.get("set", {}))))
+
+
+def check_points(points: dict) -> None:
+    """Build every point's plan or scene config (what its job would run first), so that a bad
+    knob, value or case is one error naming the point before any job runs (the workflow calls
+    this at parse time). Raises ValueError."""
+    for name, spec in points.items():
+        try:
+            if spec["study"] == "dambreak":
+                dambreak_point_config(spec)
+            else:
+                flume_point_plan(spec)
+        except (ValueError, KeyError, TypeError) as e:
+            raise ValueError(f"config key studies.sph: point {name} ({spec.get('knob')} = "
+                             f"{spec.get('value')}): {e}") from None
+
+
+def run_flume_point(spec: dict, threads=1, keep=None) -> dict:
+    """A standing-wave or stability point: run the flume, score it from its field file."""
+    from fluid_stage.flume_validation import analyse
+    periods = int(spec.get("periods", 9))
+    plan = flume_point_plan(spec)
     row = dict(study=spec["study"], name=spec.get("name", ""), knob=spec.get("knob", ""),
                value=str(spec.get("value", "")), knobs=spec.get("knobs"), case=plan.case_name, dp=plan.dp,
                H_over_dp=plan.H / plan.dp, periods=periods, threads=threads,
@@ -130,13 +160,8 @@ def run_dambreak_point(spec: dict, threads=1) -> dict:
     from fluid_stage import diagnostics as D
     from fluid_stage.io import read_snapshots
     from fluid_stage.run import run_scene
-    from fluid_stage.scenes import load_scene, validate_scene
-    cfg = load_scene(ROOT / "config" / "scenes" / "dambreak_validation.yaml")
-    a = cfg["geometry"]["water_width"]
     n_across = int(spec.get("particles_across", 20))
-    cfg["geometry"]["dp"] = a / n_across
-    cfg = _merge(cfg, nested(spec.get("set", {})))
-    cfg = validate_scene(cfg)
+    cfg = dambreak_point_config(spec)
     row = dict(study="dambreak", name=spec.get("name", ""), knob=spec.get("knob", ""),
                value=str(spec.get("value", "")), knobs=spec.get("knobs"), particles_across=n_across, threads=threads,
                settings=json.dumps(spec.get("set", {}), sort_keys=True))
@@ -153,7 +178,7 @@ def run_dambreak_point(spec: dict, threads=1) -> dict:
                    status="ok", stable=True, guard="", diagnostic="",
                    n_particles=summary["n_particles"], steps=summary["steps"])
         s = read_snapshots(out)
-    dp = cfg["geometry"]["dp"]
+    dp, a = cfg["geometry"]["dp"], cfg["geometry"]["water_width"]
     T = s["time"] / D.dambreak_time_scale(a)
     Z = np.array([D.front_position(s["x"][i], s["z"][i], s["kind"], dp) / a
                   for i in range(T.size)])

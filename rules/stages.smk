@@ -1,4 +1,5 @@
 # Parse-time set-up (cases, sediment sets, beds; every stage section validated) and the rules.
+import re
 import sys
 
 from sediment_stage.config import ConfigError as SedimentConfigError
@@ -232,8 +233,9 @@ if config.get("demo_dambreak"):
     ALL_TARGETS.append("results/dambreak/dambreak.png")
 
 wildcard_constraints:
-    case="|".join(CASES) if CASES else "none",
-    sed="|".join(SETS),
+    # the names as literals: a set such as lab_grain_diameter-0.00012 holds a regex metacharacter
+    case="|".join(map(re.escape, CASES)) if CASES else "none",
+    sed="|".join(map(re.escape, SETS)),
     bed=r"bed-[0-9a-f]+",
     nbs=r"[0-9a-f]+",
 
@@ -254,10 +256,16 @@ def stage_config_file(stage, name, cfg, fmt="yaml"):
     return str(path)
 
 
+# what the fluid stage reads of a case (flume.plan, analytic.wave_case): only these go into its
+# config, so an analysis-only field (Zs_measured, description, L_xie) reruns the analysis alone
+FLUID_CASE_KEYS = ("name", "T", "H", "h")
+
+
 def fluid_stage_config(case):
+    entry = {k: v for k, v in CASES[case].items() if k in FLUID_CASE_KEYS}
     if FLUID["source"] == "analytic":
-        return {"analytic": FLUID["analytic"], "cases": {case: CASES[case]}}
-    return {"flume": flume_section_for(case), "cases": {case: CASES[case]}}
+        return {"analytic": FLUID["analytic"], "cases": {case: entry}}
+    return {"flume": flume_section_for(case), "cases": {case: entry}}
 
 
 
@@ -267,26 +275,39 @@ SED_CFG = {(c, s): stage_config_file("sediment", f"{c}-{s}", sediment_config(c, 
            for c in CASES for s in SETS}
 BED_CFG = {b: stage_config_file("bed", b, cfg) for b, cfg in BEDS.items()}
 CASE_JSON = {c: stage_config_file("case", c, analysis_case_json(c), "json") for c in CASES}
+try:
+    # the analysis's own check (analysis/io.py OPTIONS_SCHEMA), at parse time, not in its job
+    # after the fluid and the sediment have run
+    from analysis.io import AnalysisInputError, parse_case, parse_options
+    parse_options(config["analysis"]["options"])
+    for _c in CASES:
+        parse_case(analysis_case_json(_c))
+except AnalysisInputError as e:
+    _fail(f"config key analysis.options / cases: {e}")
 ANA_OPTS = stage_config_file("analysis", "options", config["analysis"]["options"], "json")
 
 
-rule fluid:
-    input:
-        cfg=lambda w: FLUID_CFG[w.case],
-    output:
-        "results/fluid/{case}.nc",
-    params:
-        cfg=lambda w: fluid_stage_config(w.case),
-        src=FLUID_RUN_SRC,
-        cmd="analytic" if FLUID["source"] == "analytic" else "run",
-    log:
-        "logs/fluid/{case}.log",
-    benchmark:
-        "benchmarks_out/fluid/{case}.tsv"
-    threads: THREADS["fluid"]
-    shell:
-        "{PY} -m fluid_stage {params.cmd} --config {input.cfg} --case {wildcards.case} "
-        "--out {output} --threads {threads} 2> {log}"
+# source = file: the field files are given (fluid.files), so there is no fluid rule (a given
+# path under results/fluid/ would otherwise match it)
+if FLUID["source"] != "file":
+
+    rule fluid:
+        input:
+            cfg=lambda w: FLUID_CFG[w.case],
+        output:
+            "results/fluid/{case}.nc",
+        params:
+            cfg=lambda w: fluid_stage_config(w.case),
+            src=FLUID_RUN_SRC,
+            cmd="analytic" if FLUID["source"] == "analytic" else "run",
+        log:
+            "logs/fluid/{case}.log",
+        benchmark:
+            "benchmarks_out/fluid/{case}.tsv"
+        threads: THREADS["fluid"]
+        shell:
+            "{PY} -m fluid_stage {params.cmd} --config {input.cfg} --case {wildcards.case} "
+            "--out {output} --threads {threads} 2> {log}"
 
 
 rule streaming_closure:
@@ -323,6 +344,8 @@ rule bed:
     benchmark:
         "benchmarks_out/bed/{bed}.tsv"
     threads: THREADS["bed"]
+    resources:
+        cpus_per_task=THREADS["bed"],     # a cluster allocates what the job will use
     shell:
         "{PY} -m sediment_stage bed --config {input.cfg} --out {output} "
         "--threads {params.threads} 2> {log}"
@@ -349,6 +372,8 @@ rule sediment:
     benchmark:
         "benchmarks_out/sediment/{case}/{sed}.tsv"
     threads: THREADS["sediment"]
+    resources:
+        cpus_per_task=THREADS["sediment"],
     shell:
         # --resume-auto: a killed job restarts from its last checkpoint (every
         # output.checkpoint_interval wall seconds) if configuration and inputs are the same

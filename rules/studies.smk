@@ -7,9 +7,14 @@ import shlex
 STUDIES = config.get("studies") or {}
 
 if STUDIES:
+    from benchmarks.study_sph import check_points as _check_sph_points
     from benchmarks.study_sph import expand_points as _sph_points
 
-    SPH_POINTS = _sph_points(STUDIES) if STUDIES.get("sph") else {}
+    try:
+        SPH_POINTS = _sph_points(STUDIES) if STUDIES.get("sph") else {}
+        _check_sph_points(SPH_POINTS)       # each point's plan: a bad knob fails here, not in a job
+    except ValueError as e:
+        _fail(str(e))
     STUDY_SRC = source_hash("fluid_stage", "sediment_stage", "field_contract", "benchmarks")
     STUDY_OUT = ["results/studies/sph_summary.json"] if SPH_POINTS else []
     if (STUDIES.get("dem") or {}).get("enabled", False):
@@ -39,16 +44,24 @@ if STUDIES:
             [f"results/studies/sph/{p}.json" for p in SPH_POINTS],
         output:
             summary="results/studies/sph_summary.json",
+            # copies of the charts collect draws beside its CSVs, for the report
+            figures=report(directory("results/studies/figures_sph"), patterns=["{name}.png"],
+                           category="Studies", subcategory="SPH", caption="../report/studies.rst"),
+        params:
+            src=STUDY_SRC,
         log:
             "logs/studies/sph_collect.log",
         shell:
             "{PY} -m benchmarks study_sph collect --rows results/studies/sph "
-            "--out results/studies > {output.summary} 2> {log}"
+            "--out results/studies > {output.summary} 2> {log} && mkdir -p {output.figures} && "
+            "for f in results/studies/sph_*.png; do if [ -e \"$f\" ]; then cp \"$f\" {output.figures}/; fi; done"
 
     rule study_dem:
         output:
             "results/studies/dem_stability.csv",
             "results/studies/dem_tradeoff.csv",
+            figures=report(directory("results/studies/figures_dem"), patterns=["{name}.png"],
+                           category="Studies", subcategory="DEM", caption="../report/studies.rst"),
         params:
             src=STUDY_SRC,
         log:
@@ -57,7 +70,8 @@ if STUDIES:
             "benchmarks_out/studies/dem.tsv"
         threads: 1
         shell:
-            "{PY} -m benchmarks study_dem --what all --out results/studies --threads 1 2> {log}"
+            "{PY} -m benchmarks study_dem --what all --out results/studies --threads 1 2> {log} && "
+            "mkdir -p {output.figures} && cp results/studies/dem_*.png {output.figures}/"
 
 
 # Sediment knobs against Xie's Zs,m on one cached fluid field (config key `scour_study`,
@@ -111,6 +125,9 @@ if SCOUR:
             [f"results/analysis/{_sc_case}/{s}/metrics.json" for s in dict.fromkeys(_sc_sets)],
         output:
             _SC_OUT,
+            figures=report(directory(f"results/studies/figures_scour_{_sc_case}"),
+                           patterns=["{name}.png"], category="Studies", subcategory="Sediment knobs",
+                           caption="../report/studies.rst"),
         params:
             points=_scour_args(),
             pairs=_pair_args(),
@@ -122,4 +139,6 @@ if SCOUR:
             "({PY} -m benchmarks study_scour --out results/studies/scour_{params.case}.csv "
             "{params.points} && if [ -n {params.pairs:q} ]; then {PY} -m benchmarks "
             "study_shortcuts --out results/studies/shortcuts_{params.case}.csv {params.pairs}; "
-            "fi) > {log} 2>&1"
+            "fi) > {log} 2>&1 && mkdir -p {output.figures} && for f in "
+            "results/studies/scour_{params.case}.png results/studies/shortcuts_{params.case}.png; "
+            "do if [ -e \"$f\" ]; then cp \"$f\" {output.figures}/; fi; done"

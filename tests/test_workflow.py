@@ -37,7 +37,7 @@ TINY = {
         "duration_periods": None,
         "sets": {"base": {}},
     },
-    "analysis": {"options": {}, "paraview": True, "animation": True},
+    "analysis": {"options": {}, "paraview": True},
     "demo_dambreak": 0.01,      # 10 particles across the column: the fluid core's demo rule
 }
 
@@ -208,9 +208,60 @@ def test_unknown_sweep_key_is_refused(workdir):
 
 
 def test_schema_violation_is_refused(workdir):
-    # jsonschema's message names the value, the bound and the key's path in the schema
-    _bad(workdir, {"threads.fluid": 0},
-         r"(?s)0 is less than the minimum of 1.*\['threads'\]\['properties'\]\['fluid'\]")
+    # jsonschema's message names the value, the bound and the key's path in the schema, in one
+    # line (snakemake's own went on to print the whole schema and config, ~950 lines)
+    out = _bad(workdir, {"threads.fluid": 0},
+               r"config key threads.fluid: 0 is less than the minimum of 1 .*"
+               r"\['properties'\]\['threads'\]\['properties'\]\['fluid'\]")
+    assert len(out.splitlines()) < 15, out
+    _bad(workdir, {"analysis.animation": True},
+         r"config key analysis: Additional properties are not allowed \('animation' was unexpected\)")
+
+
+def test_bad_analysis_option_is_refused_at_parse_time(workdir):
+    # analysis/io.py's own check, before the fluid and sediment jobs (it ran in the analysis job)
+    _bad(workdir, {"analysis.options": {"bogus": 1}}, r"analysis.options.*unknown key\(s\) \['bogus'\]")
+    _bad(workdir, {"analysis.options": {"phase_bins": 1}}, r"analysis.options.*'phase_bins' = 1")
+
+
+def test_analysis_only_case_fields_leave_the_fluid_config_as_it_was(workdir):
+    """The fluid stage reads T, H, h of a case: a changed measured depth or description is the
+    analysis's alone, so the fluid config (and its cached file) stays byte-identical."""
+    fluid_cfg = workdir / "results" / "configs" / "fluid" / "xie1.yaml"
+    r = _snakemake(workdir, "-n")
+    assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
+    before = fluid_cfg.read_text()
+    assert set(yaml.safe_load(before)["cases"]["xie1"]) <= {"name", "T", "H", "h"}
+    name = _write_cfg(workdir, {"case_overrides": {"xie1": {"Zs_measured": 0.02,
+                                                              "description": "changed"}}})
+    r = _snakemake(workdir, "-n", "--configfile", "config/config.yaml", name)
+    assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
+    assert fluid_cfg.read_text() == before
+    case_json = json.loads((workdir / "results" / "configs" / "case" / "xie1.json").read_text())
+    assert case_json["measured_Zs_m"] == 0.02
+
+
+def test_given_fluid_file_under_results_fluid_has_no_fluid_rule(workdir):
+    """source = file with a path where the fluid rule would write (results/fluid/): the given file
+    is used as it is (the rule matched it and failed with a KeyError)."""
+    from analysis import synthetic
+    c = dict(yaml.safe_load((ROOT / "config" / "cases.yaml").read_text())["cases"]["xie1"], name="xie1")
+    dst = workdir / "results" / "fluid" / "xie1.nc"
+    dst.parent.mkdir(parents=True)
+    synthetic.write_fluid_file(dst, c, np.arange(0.0, 1.0, 0.05), np.arange(0.0, 0.36, 0.05),
+                               np.arange(0, 11) * c["T"] / 10, converged=(0.0, c["T"]), cycle_phases=10)
+    cfg = json.loads(json.dumps(TINY))
+    cfg["fluid"] = {"source": "file", "files": {"xie1": "results/fluid/xie1.nc"}}
+    r = _snakemake(workdir, "-n", "--configfile", _write_cfg(workdir, cfg))
+    assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
+    counts = _job_counts(r.stdout + r.stderr)
+    assert "fluid" not in counts and counts["sediment"] == 1
+
+
+def test_bad_study_point_is_refused_at_parse_time(workdir):
+    """Each SPH study point's flume plan is built at parse time: an unknown knob names the point."""
+    _bad(workdir, {"studies": {"sph": {"stability": {"axes": {"solver.nope": [1, 2]}}}}},
+         r"studies.sph: point stability__nope-1 .*solver.nope = 1: unknown key")
 
 
 def test_misspelt_case_key_is_refused(workdir):

@@ -24,6 +24,7 @@ properties:
     type: object
     additionalProperties: false
     default: {}
+    description: "numba threads per solver rule; bed and sediment run with exactly this count whatever --cores is (their results depend on it: the DEM sums in a thread-count-dependent order)"
     properties:
       fluid: {type: integer, minimum: 1, default: 2, description: numba threads of the fluid rule}
       bed: {type: integer, minimum: 1, default: 1, description: numba threads of the bed rule}
@@ -32,6 +33,7 @@ properties:
     type: object
     additionalProperties: false
     default: {}
+    description: "the fluid stage: which source writes the field files, its section, and the near-bed streaming closure"
     properties:
       source:
         enum: [wcsph, analytic, file]
@@ -67,6 +69,7 @@ properties:
     type: object
     additionalProperties: false
     default: {}
+    description: "the sediment stage: its config section (bed and run), the bed's extent and the record length in wave units, flux sections, and the named sets (variants on one fluid file)"
     properties:
       config:
         type: object
@@ -106,6 +109,7 @@ properties:
     default: null
     additionalProperties: false
     required: [key, values]
+    description: "a sediment parameter sweep on one cached fluid file: one set per value, named <last key part>-<value>; null for none"
     properties:
       key: {type: string, description: "dotted key of sediment.config, e.g. fluid.lab_grain_diameter"}
       values: {type: array, minItems: 1, description: "one sediment set per value, all on the same fluid file"}
@@ -113,10 +117,10 @@ properties:
     type: object
     additionalProperties: false
     default: {}
+    description: "the analysis stage: its options (validated at parse time) and the ParaView export"
     properties:
       options: {type: object, default: {}, description: analysis options (analysis/io.py OPTIONS_SCHEMA)}
       paraview: {type: boolean, default: true, description: export grains and fluid for ParaView}
-      animation: {type: boolean, default: true, description: GIF of grains and bed over a wave cycle}
   demo_dambreak:
     type: [number, "null"]
     exclusiveMinimum: 0
@@ -173,10 +177,10 @@ properties:
                 required: [knobs]
                 description: "the flume's standing wave, scored against linear theory (W4, W5) over its stored periods"
                 properties:
-                  case: {type: string, description: "wave case (default xie1)"}
-                  periods: {type: integer, minimum: 4, description: "simulated periods (default 9)"}
+                  case: {type: string, default: xie1, description: "wave case"}
+                  periods: {type: integer, minimum: 4, default: 9, description: "simulated periods"}
                   spinup: {type: integer, minimum: 3, description: "periods before the scored ones (default periods - 3; at least 3, the scoring's spin-up)"}
-                  frames_per_period: {type: integer, minimum: 1, description: "stored frames per period (default 25)"}
+                  frames_per_period: {type: integer, minimum: 1, default: 25, description: "stored frames per period"}
                   base: {type: object, description: "{dotted flume key: value} every point starts from"}
                   knobs: {type: object, minProperties: 1, additionalProperties: {type: array, minItems: 1}, description: "{dotted flume key, or dp: [values]}"}
               dambreak:
@@ -185,7 +189,7 @@ properties:
                 required: [knobs]
                 description: "Martin & Moyce dam break (config/scenes/dambreak_validation.yaml), front error to T = 2.5"
                 properties:
-                  particles_across: {type: integer, minimum: 2, description: "particles across the column in the base (default 20)"}
+                  particles_across: {type: integer, minimum: 2, default: 20, description: "particles across the column in the base"}
                   base: {type: object, description: "{dotted scene key: value} every point starts from"}
                   knobs: {type: object, minProperties: 1, additionalProperties: {type: array, minItems: 1}, description: "{dotted scene key, or particles_across: [values]}"}
           stability:
@@ -194,15 +198,17 @@ properties:
             required: [axes]
             description: "every combination of the axes (plus named extra points) on the flume"
             properties:
-              case: {type: string, description: "wave case (default xie1)"}
-              periods: {type: integer, minimum: 4, description: "simulated periods (default 9)"}
+              case: {type: string, default: xie1, description: "wave case"}
+              periods: {type: integer, minimum: 4, default: 9, description: "simulated periods"}
               spinup: {type: integer, minimum: 3, description: "periods before the scored ones (default periods - 3; at least 3)"}
-              frames_per_period: {type: integer, minimum: 1, description: "stored frames per period (default 25)"}
+              frames_per_period: {type: integer, minimum: 1, default: 25, description: "stored frames per period"}
               base: {type: object, description: "{dotted flume key: value} every point starts from"}
               axes: {type: object, minProperties: 1, additionalProperties: {type: array, minItems: 1}, description: "{dotted flume key: [values]}"}
               extra: {type: object, additionalProperties: {type: object}, description: "{label: {dotted flume key: value}}"}
       dem:
         type: object
         additionalProperties: false
+        default: {}
+        description: "the DEM speed-accuracy and stability studies (one job)"
         properties:
           enabled: {type: boolean, default: false, description: "run the DEM speed-accuracy and stability studies (benchmarks/study_dem.py)"}
