@@ -236,8 +236,10 @@ wildcard_constraints:
     # the names as literals: a set such as lab_grain_diameter-0.00012 holds a regex metacharacter
     case="|".join(map(re.escape, CASES)) if CASES else "none",
     sed="|".join(map(re.escape, SETS)),
-    bed=r"bed-[0-9a-f]+",
-    nbs=r"[0-9a-f]+",
+    # only the beds and the closure this config defines: another hash would be built with this
+    # config's parameters under a name that says otherwise
+    bed="|".join(map(re.escape, BEDS)) if BEDS else "none",
+    nbs=re.escape(short_hash(NBS_PARAMS)),
 
 
 def stage_config_file(stage, name, cfg, fmt="yaml"):

@@ -27,6 +27,8 @@ if STUDIES:
     rule study_sph_point:
         output:
             "results/studies/sph/{point}.json",
+        wildcard_constraints:
+            point="|".join(map(re.escape, SPH_POINTS)) if SPH_POINTS else "none",
         params:
             spec=lambda w: shlex.quote(json.dumps(SPH_POINTS[w.point])),
             src=STUDY_SRC,
