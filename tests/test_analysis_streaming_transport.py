@@ -155,8 +155,12 @@ def test_phase_average_and_period_averaged_sediment_velocity():
     ph = transport.phase_of(t, T)
     centres, mean, cnt = transport.phase_bin_average(ph, np.sin(2 * np.pi * t / T), 4)
     assert cnt.tolist() == [18, 18, 18, 18]
-    # bin means of sin over quarter periods: (2/pi) * (sqrt2 ... ) -> +-0.9 for the middle quarters
-    assert mean[0] > 0 and mean[1] > 0 and mean[2] < 0 and mean[3] < 0
+    # each quarter holds the phases (6j + i)/24, i = 0..5, of three periods: its mean is the mean of
+    # sin at those six phases (0.5496, 0.7163, -0.5496, -0.7163; the quarter-period integral 2/pi =
+    # 0.637 lies between the first two, the samples being left-aligned)
+    expected = [np.mean(np.sin(2 * np.pi * (6 * j + np.arange(6)) / 24)) for j in range(4)]
+    np.testing.assert_allclose(mean, expected, rtol=1e-12, atol=1e-14)
+    assert mean[0] == pytest.approx(0.5496, abs=1e-4) and mean[1] == pytest.approx(0.7163, abs=1e-4)
     g = transport.VelocityGrid(0.0, 0.1, 0.0, 0.05, 0.01)
     xg = np.array([0.015, 0.055])
     zg = np.array([0.015, 0.035])
@@ -179,6 +183,14 @@ def test_suspended_ratio_from_stage_flux_diagnostics():
                                                             2 * T, T, 4)
     assert mean == pytest.approx(0.2, rel=1e-12)
     np.testing.assert_allclose(per_bin, 0.2, rtol=1e-12)
+    # suspension in the first half period only: 1/5 in the first two phase bins, 0 in the last two,
+    # and 1/9 over the cycle (the suspended |flux| is half of one mode's, of 4 + 1/2 modes')
+    flux = np.column_stack([3 * s, 1 * s, np.maximum(s, 0.0)])
+    mean, centres, per_bin = transport.flux_suspended_ratio(t, flux, ["bed_load", "saltation", "suspended"],
+                                                            2 * T, T, 4)
+    np.testing.assert_allclose(centres, [0.125, 0.375, 0.625, 0.875])
+    np.testing.assert_allclose(per_bin, [0.2, 0.2, 0.0, 0.0], rtol=1e-12, atol=1e-12)
+    assert mean == pytest.approx(1 / 9, rel=1e-12)
     assert transport.flux_suspended_ratio(t, flux, ["bed_load", "saltation", "x"], 0, T, 4) is None
 
 
