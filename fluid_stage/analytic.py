@@ -575,7 +575,7 @@ def cli_main(argv: list[str] | None = None) -> int:
         summary = write_field_file(plan, out)
     except AnalyticHealthError as e:
         print(f"error: {e}", file=sys.stderr)
-        return 1
+        return 3                          # a health stop: the exit status of every stage
     log.info("wrote %s (%d frames, %.1f s)", summary["path"], summary["n_frames"], summary["wall_s"])
     return 0
 

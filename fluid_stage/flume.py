@@ -707,7 +707,7 @@ def _setup_logging(level="INFO"):
 
 def cli_run(argv=None) -> int:
     """``run --config YAML --case NAME --out FILE.nc [--threads N] [--periods N]``.
-    Exit 0 on success, 2 on bad input (nothing written), 1 on a health stop."""
+    Exit 0 on success, 2 on bad input (nothing written), 3 on a health stop (as every stage)."""
     ap = argparse.ArgumentParser(prog="python -m fluid_stage run",
                                  description="WCSPH wave flume -> fluid-field file")
     ap.add_argument("--config", default=str(DEFAULT_CONFIG_PATH),
@@ -744,7 +744,7 @@ def cli_run(argv=None) -> int:
         summary = run_flume(plan, out, threads=args.threads)
     except HealthError as e:
         print(f"error: {e}", file=sys.stderr)
-        return 1
+        return 3
     log.info("wrote %s: %s", out, json.dumps({k: v for k, v in summary.items() if k != "path"}))
     return 0
 

@@ -237,7 +237,7 @@ def test_health_guard_stops_with_diagnostic_and_leaves_nothing(tmp_path, capsys,
 
     monkeypatch.setattr(analytic.AnalyticField, "frame", poisoned)
     rc, out = _write(tmp_path, SMALL)
-    assert rc == 1
+    assert rc == 3                        # a health stop, as the SPH scene and the DEM
     err = capsys.readouterr().err
     assert "frame 3" in err and "u is nan" in err and "x = 0.15 m" in err and "z = 0.02 m" in err
     assert not out.exists() and not out.with_name(out.name + ".part").exists()

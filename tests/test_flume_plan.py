@@ -213,3 +213,17 @@ def test_cli_refuses_unknown_gain_case_log_level_bad_config_and_out(tmp_path, ca
         assert f"--out = {str(bad)!r}: {word}" in err, err
     assert not (tmp_path / "sub").exists() and list(outdir.iterdir()) == []
     assert not list(tmp_path.glob("*.part"))
+
+
+def test_cli_health_stop_exits_3_with_the_diagnostic(tmp_path, capsys, monkeypatch):
+    """A health stop of the flume exits 3, as the SPH scene, the analytic source and the DEM do
+    (2 is bad input); the message is the guard's (the solver itself is tested in test_flume_sph)."""
+    from fluid_stage.simulation import HealthError
+
+    def stops(plan, out, threads=None):
+        raise HealthError("step 12, t = 0.0042 s: particle 7 at (0.1, 0.2) has rho = nan")
+    monkeypatch.setattr(F, "run_flume", stops)
+    rc = F.cli_run(["--case", "xie1", "--out", str(tmp_path / "f.nc")])
+    assert rc == 3
+    assert "particle 7" in capsys.readouterr().err
+    assert not (tmp_path / "f.nc").exists()
