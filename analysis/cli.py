@@ -22,6 +22,7 @@ from __future__ import annotations
 import argparse
 import json
 import logging
+import math
 import sys
 from pathlib import Path
 
@@ -253,6 +254,9 @@ def cmd_synthetic(args):
     from .io import parse_case
     from .synthetic_case import write_case_inputs
     case = parse_case(args.case_json)
+    if not (math.isfinite(args.periods) and args.periods >= 1):
+        raise AnalysisInputError(f"synthetic: --periods = {args.periods}: allowed a number >= 1 "
+                                 "(the sediment record after the 2-period lead-in)")
     print(json.dumps(write_case_inputs(case, Path(args.out_dir), args.periods)))
 
 

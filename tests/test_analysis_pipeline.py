@@ -414,3 +414,11 @@ def test_out_dir_holding_other_files_or_an_input_is_refused_and_left_alone(input
     assert rc == 2 and "'notes.txt'" in err and (precious / "notes.txt").read_text() == "mine"
     rc, _, err = run_cli(base + ["--sediment", info["sediment"], "--out-dir", "."], capsys)
     assert rc == 2 and "by name" in err
+
+
+def test_synthetic_refuses_a_record_shorter_than_a_period(tmp_path, capsys):
+    for bad in ("-1", "0.5", "nan"):
+        rc, _, err = run_cli(["synthetic", "--case-json", json.dumps(CASE), "--out-dir",
+                              str(tmp_path / "s"), "--periods", bad], capsys)
+        assert rc == 2 and "--periods" in err and "allowed a number >= 1" in err
+        assert not (tmp_path / "s").exists()
