@@ -9,6 +9,7 @@
 # exactly what depends on it) plus a hash of that stage's sources; a sediment sweep never reruns
 # the fluid rule, whose params hold only the fluid section and the case.
 import json
+import re
 from pathlib import Path
 
 from snakemake.utils import validate
@@ -24,8 +25,11 @@ except WorkflowError as e:
         raise
     _key = ".".join(str(p) for p in _v.absolute_path) or "(top level)"
     _spath = "".join(f"[{p!r}]" for p in list(_v.absolute_schema_path)[:-1]) or "(top level)"
-    raise WorkflowError(f"config key {_key}: {_v.message} (config/schema/config.schema.yaml, "
-                        f"schema path {_spath})") from None
+    _msg = f"config key {_key}: {_v.message} (config/schema/config.schema.yaml, schema path {_spath})"
+    if isinstance(_v.instance, str) and re.fullmatch(r"[-+]?[0-9]+(?:\.[0-9]*)?[eE][-+]?[0-9]+", _v.instance):
+        _msg += (f" [the workflow's YAML reader takes {_v.instance} for text; write it with a decimal "
+                 "point, e.g. 1.0e-5]")
+    raise WorkflowError(_msg) from None
 
 include: "rules/common.smk"
 include: "rules/stages.smk"

@@ -234,12 +234,12 @@ def validate(value, schema, path: str):
 # =============================================================================================
 def load_cases(path=None, extra: dict | None = None) -> dict:
     """Named wave cases from ``config/cases.yaml`` (or ``path``), merged with ``extra``."""
-    import yaml
     path = Path(path) if path is not None else DEFAULT_CASES_PATH
     if not path.exists():
         raise AnalyticConfigError(f"cases file {path}: does not exist (give --cases PATH)")
+    from .config_file import yaml_load
     with open(path) as f:
-        doc = yaml.safe_load(f) or {}
+        doc = yaml_load(f.read()) or {}
     if not isinstance(doc, dict) or not isinstance(doc.get("cases", {}), dict):
         raise AnalyticConfigError(f"cases file {path}: expected a mapping 'cases: {{name: {{T, H, h}}}}'")
     cases = dict(doc.get("cases", {}))

@@ -9,6 +9,22 @@ from __future__ import annotations
 from pathlib import Path
 
 
+def yaml_load(text):
+    """``yaml.safe_load`` that reads ``1e-5`` as a number, as YAML 1.2 and every SPH/DEM user does
+    (PyYAML follows YAML 1.1, whose floats need a '.': it read ``dt: 1e-5`` as the text '1e-5',
+    which the schema then refused as "not a number")."""
+    import re
+
+    import yaml
+
+    class _Loader(yaml.SafeLoader):
+        pass
+    _Loader.add_implicit_resolver(
+        "tag:yaml.org,2002:float", re.compile(r"^[-+]?[0-9][0-9_]*(?:\.[0-9_]*)?[eE][-+]?[0-9]+$"),
+        list("-+0123456789"))
+    return yaml.load(text, Loader=_Loader)
+
+
 def read_yaml(path, error: type[Exception], what: str):
     """The parsed YAML document of the file at ``path``. A missing path, a directory, a binary or
     unreadable file or bad YAML raise one one-line ``error`` starting with ``what``."""
@@ -28,7 +44,7 @@ def read_yaml(path, error: type[Exception], what: str):
     if "\x00" in text:
         raise error(f"{what}: is a binary file, not text; allowed a YAML file")
     try:
-        return yaml.safe_load(text)
+        return yaml_load(text)
     except yaml.YAMLError as e:
         raise error(f"{what}: not valid YAML ({' '.join(str(e).split())})") from None
 

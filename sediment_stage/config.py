@@ -237,12 +237,28 @@ def validate(cfg: dict) -> dict:
     return cfg
 
 
+def yaml_load(text):
+    """``yaml.safe_load`` that reads ``1e-5`` as a number, as YAML 1.2 and every SPH/DEM user does
+    (PyYAML follows YAML 1.1, whose floats need a '.': it read ``dt: 1e-5`` as the text '1e-5',
+    which the schema then refused as "not a number")."""
+    import re
+
+    import yaml
+
+    class _Loader(yaml.SafeLoader):
+        pass
+    _Loader.add_implicit_resolver(
+        "tag:yaml.org,2002:float", re.compile(r"^[-+]?[0-9][0-9_]*(?:\.[0-9_]*)?[eE][-+]?[0-9]+$"),
+        list("-+0123456789"))
+    return yaml.load(text, Loader=_Loader)
+
+
 def load(path) -> dict:
     path = Path(path)
     if path.is_dir():
         raise ConfigError(f"config file {path}: is a directory; allowed: a YAML file")
     try:
-        raw = yaml.safe_load(path.read_text(encoding="utf-8")) or {}
+        raw = yaml_load(path.read_text(encoding="utf-8")) or {}
     except FileNotFoundError:
         raise ConfigError(f"config file {path}: does not exist") from None
     except UnicodeDecodeError as e:

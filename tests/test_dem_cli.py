@@ -594,3 +594,16 @@ def test_restart_file_is_written_only_after_the_output_is_renamed(files, tmp_pat
     with pytest.raises(OSError, match="rename failed"):
         runmod.run(config.validate(RUN), files / "fluid.nc", files / "bed.nc", tmp_path / "s.nc")
     assert not (tmp_path / "s.nc.restart.npz").exists() and not (tmp_path / "s.nc").exists()
+
+
+def test_config_file_reads_an_exponent_without_a_point_as_a_number(tmp_path):
+    """`dt: 1e-5` is a number (YAML 1.2; PyYAML's YAML 1.1 made it the text '1e-5', refused as
+    not a number); the fluid stage's reader does the same."""
+    from fluid_stage.config_file import yaml_load
+    p = tmp_path / "c.yaml"
+    p.write_text("grain: {diameter: 4e-3}\ncontact: {dt: 1e-5}\n")
+    raw = yaml.safe_load(p.read_text())
+    assert raw["contact"]["dt"] == "1e-5"                     # what PyYAML alone gives
+    cfg = config.load(p)
+    assert cfg["contact"]["dt"] == 1e-5 and cfg["grain"]["diameter"] == 0.004
+    assert yaml_load("a: -2E+3\nb: 12\nc: abc\nd: 1_0\n") == {"a": -2000.0, "b": 12, "c": "abc", "d": 10}

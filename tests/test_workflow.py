@@ -491,3 +491,10 @@ def test_module_source_hash_changes_with_an_imported_file_only(tmp_path, monkeyp
     assert ns["module_source_hash"](roots, pkgs) != h1
     with pytest.raises(ns["ConfigError"], match="hashpkg_t.nope"):
         ns["module_closure"](("hashpkg_t.nope",), pkgs)
+
+
+def test_a_yaml11_exponent_text_gets_a_hint(workdir):
+    # Snakemake's PyYAML reads `dt: 1e-5` as the text '1e-5': the refusal says how to write it
+    _bad(workdir, {"sediment.config": {"grain": {"diameter": 0.004}, "contact": {"dt": "2e-5"}}},
+         r"contact.dt = '2e-5'.*write it with a decimal point, 2.0e-5")
+    _bad(workdir, {"demo_dambreak": "1e-2"}, r"demo_dambreak: .*decimal point")
