@@ -222,6 +222,11 @@ def validate(cfg: dict) -> dict:
     b = cfg["bed"]
     if b["x1"] <= b["x0"]:
         raise ConfigError(f"config key bed.x1 = {b['x1']} must exceed bed.x0 = {b['x0']}")
+    if b["thickness"] < 2 * cfg["grain"]["diameter"]:
+        # a bed thinner than two grains is no packing (one row of grains over the fixed layer)
+        raise ConfigError(f"config key bed.thickness = {b['thickness']} is not allowed: at least 2 "
+                          f"grain diameters, {2 * cfg['grain']['diameter']:.4g} m (grain.diameter = "
+                          f"{cfg['grain']['diameter']})")
     # the engine's cell-linked list wraps a periodic bed: it needs 3 cells of D (1 + skin) each
     min_period = 3 * cfg["grain"]["diameter"] * (1 + cfg["contact"]["skin"])
     if b["far_end"] == "periodic" and b["x1"] - b["x0"] < min_period:

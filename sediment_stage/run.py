@@ -123,6 +123,12 @@ def run(cfg, fluid_path, bed_path, out, threads=1, resume=False, extend_from=Non
     check_output_path(out, {"--fluid": fluid_path, "--bed": bed_path})
     bedd = read_bed(bed_path, grain_diameter=g["diameter"])
     a = bedd["attrs"]
+    off = [s for s in o["sections"] if not float(a["bed_x0"]) <= s <= float(a["bed_x1"])]
+    if off:
+        # a flux section off the bed would record zero flux for the whole run
+        raise ConfigError(f"config key output.sections = {o['sections']}: {off} lie off the bed; "
+                          f"allowed: x within the bed file's [{float(a['bed_x0']):.6g}, "
+                          f"{float(a['bed_x1']):.6g}] m")
     src = FluidSource(fluid_path, cfg, float(a["bed_x0"]), float(a["bed_x1"]), g["diameter"])
     t_begin = src.t_begin(fl["t_start"])
     dt = cfg["contact"]["dt"]

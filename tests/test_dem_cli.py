@@ -607,3 +607,17 @@ def test_config_file_reads_an_exponent_without_a_point_as_a_number(tmp_path):
     cfg = config.load(p)
     assert cfg["contact"]["dt"] == 1e-5 and cfg["grain"]["diameter"] == 0.004
     assert yaml_load("a: -2E+3\nb: 12\nc: abc\nd: 1_0\n") == {"a": -2000.0, "b": 12, "c": "abc", "d": 10}
+
+
+def test_a_bed_thinner_than_two_grains_and_sections_off_the_bed_are_refused(files, tmp_path):
+    """Before any work: bed.thickness < 2 D (no packing), and an output.sections x outside the
+    bed file's extent (its flux would be zero for the whole run)."""
+    with pytest.raises(config.ConfigError, match=r"bed.thickness = 0.006 .*at least 2 grain diameters"):
+        config.validate({"grain": {"diameter": 0.004}, "bed": {"x1": 0.06, "thickness": 0.006}})
+    run_cfg = json.loads(json.dumps(RUN))
+    run_cfg.setdefault("output", {})["sections"] = [0.02, 5.0]
+    cfg = config.validate(run_cfg)
+    out = tmp_path / "s.nc"
+    with pytest.raises(config.ConfigError, match=r"output.sections = \[0.02, 5.0\]: \[5.0\] lie off the bed"):
+        runmod.run(cfg, files / "fluid.nc", files / "bed.nc", out)
+    assert not out.exists() and not out.with_name(out.name + ".part").exists()
