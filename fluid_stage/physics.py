@@ -133,8 +133,9 @@ def density_diffusion_rate(delta, h, sound_speed0, volume_b, drho_ba, r2, F, inv
 # ---------------------------------------------------------------------------------------------
 @njit(**JIT)
 def time_step(cfl, h, sound_speed_max, max_mu, max_force_per_mass, max_viscosity):
-    """dt = CFL min(dt_f, dt_cv, dt_nu): dt_f = sqrt(h/|f|max), dt_cv = h/(c + max|h v.r/(r^2+eta^2)|),
-    dt_nu = h^2 / (8 nu) (viscous diffusion limit)."""
+    """dt = CFL min(dt_f, dt_cv, dt_nu): dt_f = sqrt(h/|f|max), dt_cv = h/(c + max_mu) with max_mu
+    the largest h|v.r|/(r^2+eta^2) over approaching pairs (v.r < 0: Monaghan's mu, as
+    sph_loops.evaluate_rates collects it), dt_nu = h^2 / (8 nu) (viscous diffusion limit)."""
     dt_cv = h / (sound_speed_max + max_mu)
     dt = dt_cv
     if max_force_per_mass > 0.0:

@@ -316,9 +316,12 @@ def contact_parameters(cfg):
     limit, which = C.contact_step_limit(m, inertia, g["diameter"] / 2, kn, ks, cn_gg, cs_gg,
                                         cn_gw, cs_gw, rolling=c["rolling_friction"] > 0)
     if c["dt"] > limit:
+        why = (" (damping = 'paper' makes the dashpots over-critical, zeta = sqrt(2) for a pair, "
+               "and the limit 2(sqrt(1+4 zeta^2) - 2 zeta)/omega falls with zeta: use damping: ratio, "
+               "or a larger contact.dt_ratio)" if c["damping"] == "paper" else "")
         raise ConfigError(
             f"config key contact.dt = {c['dt']} s is above the stability limit {limit:.4g} s of "
-            f"the chosen parameters (k_n = {kn:.4g} N/m, {which} contact); allowed: dt <= "
+            f"the chosen parameters (k_n = {kn:.4g} N/m, {which} contact){why}; allowed: dt <= "
             f"{limit:.4g} s")
     mu = c["friction"]
     return ContactParams(kn, ks, cn_gg, cs_gg, cn_gw, cs_gw, mu, c["clip_tension"],

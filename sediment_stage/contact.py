@@ -74,12 +74,18 @@ def contact_time_linear(kn, m_eff, zeta):
 
 
 def oscillator_step_limit(omega, zeta):
-    """Largest Δt for which leapfrog with a lagged dashpot keeps x'' = −ω²x − 2ζωx' bounded.
+    """Largest Δt for which the kernel's integrator keeps x'' = −ω²x − 2ζωx' bounded.
 
-    Amplification matrix has det = 1 − 2ζh and trace = 2 − h² − 2ζh (h = ωΔt); |λ| ≤ 1 needs
-    h ≤ 2(√(1+ζ²) − ζ) (derived here; ζ = 0 gives the classic ωΔt ≤ 2).
+    The kernel (``kernels.particle_range``) is leapfrog whose dashpot takes the full-step
+    predictor v^n = h^{n−1/2} + a^{n−1} Δt/2. On the state (x^n, h^{n−1/2}, a^{n−1}) its
+    amplification matrix has the characteristic polynomial (h = ωΔt)
+    λ³ + (h² + 3ζh − 2) λ² + (1 − 4ζh) λ + ζh = 0, whose root leaves the unit circle through
+    λ = −1 at h = 2(√(1+4ζ²) − 2ζ) (derived here; ζ = 0 gives the classic ωΔt ≤ 2;
+    tests/test_dem_contact.py checks it against the matrix's spectral radius). The lagged
+    dashpot's 2(√(1+ζ²) − ζ), used before, is up to 1.8 times larger (ζ = 1: 0.828 against
+    0.472): a grain bouncing on a wall between the two gained energy at every bounce.
     """
-    return 2.0 * (math.sqrt(1.0 + zeta ** 2) - zeta) / omega
+    return 2.0 * (math.sqrt(1.0 + 4.0 * zeta ** 2) - 2.0 * zeta) / omega
 
 
 def contact_step_limit(mass, inertia, radius, kn, ks, cn_gg, cs_gg, cn_gw, cs_gw, rolling=False):

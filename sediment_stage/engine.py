@@ -203,8 +203,9 @@ class DemSystem:
             raise HealthError(
                 f"DEM health check failed before step 1: dt = {self.dt:.4g} s is above the "
                 f"stability limit {limit:.4g} s of the {which} contact (k_n = {c.kn:.4g} N/m, "
-                f"lightest grain {self.mass[i]:.4g} kg, particle {i}); allowed: dt <= "
-                f"{limit:.4g} s")
+                f"lightest grain {self.mass[i]:.4g} kg, particle {i}; the limit "
+                f"2(sqrt(1+4 zeta^2) - 2 zeta)/omega falls with the dashpot's damping ratio zeta, "
+                f"over-critical with damping='paper'); allowed: dt <= {limit:.4g} s")
 
     # ------------------------------------------------------------------ neighbour table
     def rebuild(self, surface=True):

@@ -11,7 +11,7 @@ from benchmarks.study_dem import hex_patch
 from sediment_stage import config
 from sediment_stage.bed import make_system
 from sediment_stage.contact import (contact_time_linear, damping_coefficient, grain_mass,
-                                    restitution_linear)
+                                    paper_damping, restitution_linear)
 from sediment_stage.engine import ContactParams, DemSystem, Domain, HealthError
 
 D = 0.004
@@ -114,11 +114,45 @@ def _patch_system(damping, threads=1):
 
 def test_paper_damping_on_packed_patch_is_caught():
     """Issue 3 item 2: the paper's literal set (c_n = 2 sqrt(m k_n), c_s = c_n/sqrt(2(1+nu)))
-    at dt = dt_c/20 blows up in a packed bed; the guard names the likely cause."""
-    s = _patch_system("paper")
-    with pytest.raises(HealthError, match="damping='paper'"):
-        s.advance(20_000)
-    assert s.step < 20_000
+    at dt = dt_c/20 is unstable. Its dashpots are over-critical (zeta = sqrt(2) for a pair), and
+    dt = 4.5e-6 s is above the integrator's one-contact limit 2(sqrt(1+4 zeta^2) - 2 zeta)/omega
+    (2.31e-6 s, the tangential+rotation mode): the config refuses it naming the damping set, and
+    a system built without a config is refused before step 1. (Under the lagged-dashpot formula
+    used before, 2(sqrt(1+zeta^2) - zeta)/omega, it passed at 0.998 of that limit and blew up on
+    the patch at step ~190.) At dt_c/50 the same set is accepted."""
+    with pytest.raises(config.ConfigError, match=r"contact.dt = 4.5e-06 s is above the stability "
+                                                 r"limit 2.31\d*e-06 s.*damping = 'paper'"):
+        _patch_system("paper")
+    cfg = config.validate({"bed": {"x0": 0.0, "x1": 12 * D, "far_end": "periodic"}})
+    cp = config.contact_parameters(cfg)
+    cn, cs = paper_damping(M, cp.kn, 0.3)
+    x, z, f = hex_patch()
+    dom = Domain(x_left=0.0, x_right=12 * D, z_bottom=-D / 2 - 1e-9, periodic=True, skin=0.1 * D)
+    with pytest.raises(HealthError, match=r"before step 1: dt = 4.5e-06 s is above the stability limit"):
+        DemSystem(x, z, D, f, RHO_S, ContactParams(cp.kn, cp.ks, cn, cs, cn, cs, 0.55), dom,
+                  cfg["contact"]["dt"])
+    assert config.validate({"contact": {"damping": "paper", "dt_ratio": 50.0}})
+
+
+def test_step_limit_is_the_predictor_leapfrog_s():
+    """contact.oscillator_step_limit against the spectral radius of the kernel's scheme for
+    x'' = -omega^2 x - 2 zeta omega v (leapfrog, dashpot on v^n = h^{n-1/2} + a^{n-1} dt/2): the
+    amplification first exceeds 1 at the returned omega*dt, to the scan's 1e-3."""
+    from sediment_stage.contact import oscillator_step_limit
+
+    def radius(h, zeta):
+        M = np.zeros((3, 3))
+        for j in range(3):
+            x, v, ap = np.eye(3)[j]
+            a = -x - 2 * zeta * (v + 0.5 * h * ap)
+            v2 = v + a * h
+            M[:, j] = (x + v2 * h, v2, a)
+        return np.max(np.abs(np.linalg.eigvals(M)))
+    for zeta in (0.0, 0.1, 0.3, 0.6, 1.0, math.sqrt(2)):
+        h = oscillator_step_limit(1.0, zeta)
+        assert radius(0.999 * h, zeta) <= 1 + 1e-9 and radius(1.001 * h, zeta) > 1 + 1e-9, zeta
+    assert oscillator_step_limit(1.0, 0.0) == pytest.approx(2.0)
+    assert oscillator_step_limit(2.0, 1.0) == pytest.approx((math.sqrt(5) - 2) , rel=1e-12)
 
 
 def test_default_damping_on_packed_patch_stays_bounded():

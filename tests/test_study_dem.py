@@ -67,9 +67,11 @@ def test_default_set_stable_and_paper_exact_set_caught(quick):
     # c_n = 2 sqrt(m k_n): ζ = sqrt(2) for a grain pair; Δt = 4.5e-6 s = Δt_c/20
     assert float(p["damping_ratio_normal"]) == pytest.approx(math.sqrt(2), rel=1e-3)
     assert float(p["dt"]) == pytest.approx(4.5e-6, rel=1e-9)
-    assert not _is_true(p["stable"]) and p["guard"] == "HealthError"
-    assert "damping='paper'" in p["diagnostic"]
-    assert p["config_guard"] == ""             # the configuration accepts it: only the guard stops it
+    # its dashpots are over-critical and 4.5e-6 s is above the integrator's one-contact limit
+    # (contact.oscillator_step_limit): refused before step 1, and by the config check naming it
+    assert not _is_true(p["stable"]) and int(p["step"]) == 0
+    assert "before step 1" in p["diagnostic"] and "damping='paper'" in p["diagnostic"]
+    assert "damping = 'paper'" in p["config_guard"]
 
 
 def test_quick_tradeoff_columns_and_default_errors(quick):
