@@ -551,9 +551,16 @@ def tradeoff_point(study, knob, value, st, bench=None, threads=1):
     elif study == "settling":
         f = settling_point(dt, threads=threads)
     elif study == "bedload":
+        from sediment_stage.config import ConfigError
+        from sediment_stage.engine import HealthError
         contact = {"dt": dt, "stiffness_normal": kn, "damping": damping,
                    "damping_ratio_normal": zeta_n}
-        f = bench.point(contact, st.get("fluid"), st.get("seed"))
+        try:
+            f = bench.point(contact, st.get("fluid"), st.get("seed"))
+        except (ConfigError, HealthError) as e:
+            # a Δt above the one-contact limit: refused by the config check before any work,
+            # a point on no chart (as the restitution study's refused points)
+            f = dict(wall_s=0.0, cpu_s=0.0, error=math.nan, status=f"refused: {e}")
     else:
         raise ValueError(f"study = {study!r}: unknown DEM study; allowed: restitution, settling, bedload")
     row = dict(study=study, knob=knob, value=value, wall_s=f.pop("wall_s"),
