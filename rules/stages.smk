@@ -173,9 +173,18 @@ def sediment_config(case, sed):
         c.setdefault("output", {})["sections"] = [round(f * cs["L"], 5)
                                                   for f in SED["sections_wavelengths"]]
     try:
-        return SEDIMENT_DEFAULTS(c)
+        out = SEDIMENT_DEFAULTS(c)
     except SedimentConfigError as e:
         _fail(f"sediment set {sed!r}, case {case!r}: {e}")
+    b, secs = out["bed"], out["output"]["sections"]
+    off = [x for x in secs if not b["x0"] <= x <= b["x1"]]
+    if off:
+        # the stage refuses it too (against the bed file), but only when its job starts
+        _fail(f"sediment set {sed!r}, case {case!r}: flux sections {off} m lie off the bed "
+              f"[{b['x0']}, {b['x1']}] m (sediment.sections_wavelengths = "
+              f"{SED['sections_wavelengths']} of L = {cs['L']:.4g} m, or sediment.config."
+              f"output.sections); allowed: sections on the bed")
+    return out
 
 
 def extension_base(sed):

@@ -35,6 +35,7 @@ TINY = {
         },
         "bed_extent_wavelengths": None,
         "duration_periods": None,
+        "sections_wavelengths": None,      # the config's own sections, on the 5 cm bed
         "sets": {"base": {}},
     },
     "analysis": {"options": {}, "paraview": True},
@@ -498,3 +499,9 @@ def test_a_yaml11_exponent_text_gets_a_hint(workdir):
     _bad(workdir, {"sediment.config": {"grain": {"diameter": 0.004}, "contact": {"dt": "2e-5"}}},
          r"contact.dt = '2e-5'.*write it with a decimal point, 2.0e-5")
     _bad(workdir, {"demo_dambreak": "1e-2"}, r"demo_dambreak: .*decimal point")
+
+
+def test_flux_sections_off_the_bed_are_refused_at_parse_time(workdir):
+    # config/config.yaml's sections at L/8 and L/4 lie off a 5 cm bed: their flux would be zero
+    _bad(workdir, {"sediment.sections_wavelengths": [0.125, 0.25]},
+         r"flux sections \[0.21397, 0.42795\] m lie off the bed \[0.0, 0.05\] m")
