@@ -39,6 +39,11 @@ What, step by step (all from the field file itself; nothing from the wave case b
    0.75-0.97 of its edge value) 0.4 of the drift, while the SPH's oscillation in that row is
    not slowed either (docs/flume.md, § The bed row). ``inner_profile = always`` point-samples s(z) on any grid (the closure before this
    option; every result in docs/results.md up to the test-4 attribution was made with it).
+   An approximation where s(z) is used: f is the standing wave's inner profile, and it shapes the
+   progressive part too, whose own second-order Stokes-layer solution has the same edge value
+   (-3/4) but no reversal inside the layer (0.36, 0.76, 1.14 of the edge value at 0.5, 1.2 and
+   3.3 delta, where f/(-3/4) is -0.17, 0.01, 0.97). With ``auto`` on the flume's 5 mm rows s = 1
+   and this does not arise.
 4. Replacement weight ``b(z)``: 1 up to ``band_dp`` dp above the bed, a cos^2 taper to 0 over
    ``taper_dp`` dp more. New mean = b u_s s + (1 - b) (the SPH mean).
 5. The steady increment ``du = b (u_s s - u_mean_SPH)`` is added to every frame and to the
@@ -146,9 +151,11 @@ def compute_increment(x, z, phase, u_cycle, ff_cycle, T, h, dp, params, nu=wt.KI
     L = 2 * math.pi / k
     delta = math.sqrt(2 * nu / omega)
     dx = float(x[1] - x[0])
-    if x[0] > 0.5 * dx:
-        raise ClosureError(f"field grid starts at x = {x[0]} m: the closure needs the wall "
-                           "(x = 0) in the grid to extend the amplitude oddly about it")
+    if abs(x[0]) > 1e-6 * dx:
+        # _smooth_odd mirrors about the first grid point: it must be the wall
+        raise ClosureError(f"field grid starts at x = {x[0]} m: the closure needs a grid point on "
+                           "the wall (x = 0) to extend the amplitude oddly about it; allowed: "
+                           "grid x_min = 0")
     # 1. first harmonic at the reference height, carried to the bed
     z_ref = p["reference_height"] * h
     if not (z[0] <= z_ref <= z[-1]):
@@ -179,7 +186,7 @@ def compute_increment(x, z, phase, u_cycle, ff_cycle, T, h, dp, params, nu=wt.KI
         shape = np.ones_like(z)     # sub-grid layer: the bed row carries the edge streaming
     z_band = p["band_dp"] * dp
     z_taper = p["taper_dp"] * dp
-    zz = z - z[0] if z[0] > 0 else z
+    zz = z                          # heights above the bed (z = 0), as the band is defined
     b = np.where(zz <= z_band, 1.0, 0.0)
     if z_taper > 0:
         m = (zz > z_band) & (zz < z_band + z_taper)

@@ -201,7 +201,8 @@ def test_progressive_part_is_taken_on_the_flux_scale_not_from_a_noisy_phase():
     # the local phase gradient turns 0.04 rad of noise into swings of > 15 % of the peak drift
     # (0.17-0.77 over 12 seeds); taken on the 0.25 L scale the drift is within 5 % of the exact
     # one everywhere on the bed (0.012-0.037 over the same seeds)
-    # (what is left: the 0.02 L smoothing of U at the peaks, (2 pi 0.02)^2 / 2 = 0.8 %, the lost
+    # (what is left: the 0.02 L smoothing of U at the peaks, 1 - exp(-(2 pi 0.02)^2) = 1.6 % (both
+    # U and U' are smoothed: u_edge/LH = 0.984 on the exact standing wave), the lost
     # 2kx ripple of the flux, alpha/k = 1 %, and the noise's residue)
     assert err[0.0] > 0.15, err
     assert err[0.25] < 0.05, err
@@ -259,3 +260,25 @@ def test_cli_refuses_out_that_is_the_input_and_leaves_it_untouched(tmp_path, cap
     with pytest.raises(SC.ClosureError, match="is a directory"):
         SC.apply_closure(raw, tmp_path / "sub")
     assert list((tmp_path / "sub").iterdir()) == [] and not list(tmp_path.glob("*.part"))
+
+
+def test_band_is_measured_from_the_bed_and_the_grid_must_start_on_the_wall():
+    """The replacement band is band_dp dp above the bed (z = 0), whatever the lowest row's height
+    (it was measured from the lowest row); and the odd extension about the wall mirrors about the
+    first grid point, so a grid that does not start at x = 0 is refused (x0 = 0.4 dx gave 0.13 of
+    the drift at the first point)."""
+    k = wt.wavenumber(T, h)
+    x = np.arange(0, 2.0, 0.01)
+    z = 0.0025 + np.arange(0, 0.33, 0.005)            # rows at 2.5, 7.5, ... mm
+    phase = np.arange(20) / 20
+    U = 0.08 * np.sin(k * x)
+    u_cycle = np.sin(2 * np.pi * phase)[:, None, None] * np.cosh(k * z)[None, :, None] * U
+    du, _, u_edge, info = SC.compute_increment(x, z, phase, u_cycle, None, T, h, 0.01, {})
+    # band 2 dp = 20 mm, cos^2 taper over 1 dp: weights at 17.5, 22.5, 27.5 mm from z = 0
+    zz = z[3:6]
+    b = np.where(zz <= 0.02, 1.0, np.cos(0.5 * np.pi * (zz - 0.02) / 0.01) ** 2)
+    i = int(np.argmax(np.abs(u_edge)))
+    np.testing.assert_allclose(du[3:6, i] / u_edge[i], b, rtol=1e-6)
+    assert b[1] == pytest.approx(0.854, abs=1e-3) and du[6, i] == 0.0
+    with pytest.raises(SC.ClosureError, match=r"starts at x = 0.004 m: .*grid point on the wall"):
+        SC.compute_increment(x + 0.004, z, phase, u_cycle, None, T, h, 0.01, {})
