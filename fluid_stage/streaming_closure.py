@@ -45,7 +45,10 @@ What, step by step (all from the field file itself; nothing from the wave case b
    3.3 delta, where f/(-3/4) is -0.17, 0.01, 0.97). With ``auto`` on the flume's 5 mm rows s = 1
    and this does not arise.
 4. Replacement weight ``b(z)``: 1 up to ``band_dp`` dp above the bed, a cos^2 taper to 0 over
-   ``taper_dp`` dp more. New mean = b u_s s + (1 - b) (the SPH mean).
+   ``taper_dp`` dp more. New mean = b u_s s + (1 - b) (the SPH mean). dp is the file's particle
+   spacing; a file without one (the analytic source writes dp = 0) uses its lowest row spacing
+   instead, so on a coarse analytic grid the band is a few rows and its taper may fall between
+   rows. The Stokes-layer thickness delta uses nu = 1e-6 m^2/s (water), whatever the file.
 5. The steady increment ``du = b (u_s s - u_mean_SPH)`` is added to every frame and to the
    cycle; ``dw = -int_0^z d(du)/dx dz'`` keeps the increment divergence-free on the grid.
    Air cells (fluid_fraction 0) stay zero.
