@@ -14,6 +14,21 @@ from pathlib import Path
 
 from snakemake.utils import validate
 
+# Snakemake reads config files with PyYAML (YAML 1.1), for which 1e-5 without a '.' is text:
+# say so where a refused value is such a text (the stages' own loaders read it as a number)
+_YAML11_NUMBER = re.compile(r"'[-+]?[0-9]+(?:\.[0-9]*)?[eE][-+]?[0-9]+'")
+
+
+def yaml11_hint(msg):
+    m = _YAML11_NUMBER.search(msg)
+    if not m:
+        return msg
+    v = m.group(0).strip("'")
+    mant, exp = re.split("[eE]", v)
+    return (f"{msg} [the workflow's YAML reader takes {v} for text; write it with a decimal point, "
+            f"{mant if '.' in mant else mant + '.0'}e{exp}]")
+
+
 configfile: "config/config.yaml"
 try:
     validate(config, "config/schema/config.schema.yaml")
@@ -26,10 +41,7 @@ except WorkflowError as e:
     _key = ".".join(str(p) for p in _v.absolute_path) or "(top level)"
     _spath = "".join(f"[{p!r}]" for p in list(_v.absolute_schema_path)[:-1]) or "(top level)"
     _msg = f"config key {_key}: {_v.message} (config/schema/config.schema.yaml, schema path {_spath})"
-    if isinstance(_v.instance, str) and re.fullmatch(r"[-+]?[0-9]+(?:\.[0-9]*)?[eE][-+]?[0-9]+", _v.instance):
-        _msg += (f" [the workflow's YAML reader takes {_v.instance} for text; write it with a decimal "
-                 "point, e.g. 1.0e-5]")
-    raise WorkflowError(_msg) from None
+    raise WorkflowError(yaml11_hint(_msg)) from None
 
 include: "rules/common.smk"
 include: "rules/stages.smk"

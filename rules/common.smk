@@ -6,6 +6,8 @@ from pathlib import Path
 
 import yaml
 
+from fluid_stage.config_file import yaml_load   # 1e-5 a number, as the stages read it
+
 
 class ConfigError(ValueError):
     pass
@@ -132,7 +134,7 @@ def _all_cases(cfg):
     path = Path(cfg["cases_file"])
     if not path.exists():
         raise ConfigError(f"config key cases_file: {cfg['cases_file']!r} does not exist")
-    cases = yaml.safe_load(path.read_text())["cases"]
+    cases = yaml_load(path.read_text())["cases"]
     return deep_merge(cases, cfg.get("case_overrides") or {})
 
 

@@ -12,24 +12,9 @@ from fluid_stage import wave_theory
 PY = sys.executable
 
 
-# Snakemake reads config files with PyYAML (YAML 1.1), for which 1e-5 without a '.' is text:
-# say so where a refused value is such a text (the stages' own loaders read it as a number)
-_YAML11_NUMBER = re.compile(r"'[-+]?[0-9]+(?:\.[0-9]*)?[eE][-+]?[0-9]+'")
-
-
-def _yaml11_hint(msg):
-    m = _YAML11_NUMBER.search(msg)
-    if not m:
-        return msg
-    v = m.group(0).strip("'")
-    mant, exp = re.split("[eE]", v)
-    return (f"{msg} [the workflow's YAML reader takes {v} for text; write it with a decimal point, "
-            f"{mant if '.' in mant else mant + '.0'}e{exp}]")
-
-
 def _fail(msg):
     # One clear line, before any job runs.
-    raise WorkflowError(_yaml11_hint(msg))
+    raise WorkflowError(yaml11_hint(msg))
 
 
 try:
