@@ -243,11 +243,6 @@ class SedimentFile:
         return tuple(np.asarray(np.ma.filled(ds[n][i], np.nan), dtype=np.float64)
                      for n in ("x", "z", "u", "w", "omega"))
 
-    def frozen(self, i):
-        if "frozen" in self.ds.variables:
-            return np.asarray(self.ds["frozen"][i], dtype=np.int8)
-        return np.zeros(self.particle.size, np.int8)
-
     @property
     def grain_diameter(self):
         return float(self.attrs.get("grain_diameter", np.median(self.diameter)))

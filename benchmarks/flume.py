@@ -93,6 +93,16 @@ def profile_step(sim, n=20):
         return {"unavailable": f"{type(exc).__name__}: {exc}"}
 
 
+def _threading_layer():
+    """numba's threading layer of this process's parallel runs (the benchmark keeps numba's
+    default choice, unlike the fluid CLI, which prefers workqueue)."""
+    import numba
+    try:
+        return numba.threading_layer()
+    except ValueError:              # no parallel region ran (1 thread)
+        return None
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m benchmarks flume")
     ap.add_argument("--quick", action="store_true", help="coarse smoke run (dp 0.025, 1 period)")
@@ -146,7 +156,8 @@ def main(argv=None) -> int:
             cpu_s_per_sim_s=cpu / s["t_end"],
             load_average=os.getloadavg(),
             peer_wall_per_sim_s=PEER_WALL_PER_SIM_S, target_wall_per_sim_s=TARGET_WALL_PER_SIM_S,
-            quick=args.quick, profile=prof)
+            quick=args.quick, profile=prof,
+            threading_layer=_threading_layer())
         row["t_end_measured"] = plan.t_end
         if not args.quick and plan.section["run"]["spinup_periods"] >= 4 and \
                 plan.t_end > plan.t_store0 + plan.T:

@@ -1,4 +1,5 @@
-"""Command line: ``python -m fluid_stage {run, analytic, validate} ...`` (console: fluid-stage).
+"""Command line: ``python -m fluid_stage {run, analytic, validate, validate-flume, streaming-closure,
+swap-mean, keep-harmonics} ...`` (console: fluid-stage).
 
 * ``run --config <scene.yaml> --out <file.nc> [--threads N] [--max-steps N]``: a scene
   (hydrostatic tank, dam break) to a particle snapshot file.
@@ -86,7 +87,16 @@ def main(argv=None):
                        help="stop after this many steps (smoke runs)")
     p_run.add_argument("--progress-interval", type=float, default=5.0,
                        help="seconds of wall time between progress lines")
+    # dispatched above, before this parser: listed here so that --help names every command
     sub.add_parser("analytic", help="analytic standing-wave field (fluid_stage.analytic)")
+    sub.add_parser("validate-flume", help="standing-wave validation of a flume run: JSON "
+                                          "(fluid_stage.flume_validation)")
+    sub.add_parser("streaming-closure", help="near-bed Longuet-Higgins streaming closure of a "
+                                             "field file (fluid_stage.streaming_closure)")
+    sub.add_parser("swap-mean", help="one file's oscillation with another's period mean "
+                                     "(fluid_stage.field_swap)")
+    sub.add_parser("keep-harmonics", help="a field file with only its mean and first N "
+                                          "harmonics (fluid_stage.field_swap)")
     p_val = sub.add_parser("validate", help="validation at resolution: JSON + PNG")
     p_val.add_argument("--what", required=True, choices=["dambreak", "hydrostatic"])
     p_val.add_argument("--out", required=True, help="output directory")

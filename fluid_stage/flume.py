@@ -146,7 +146,7 @@ FLUME_SCHEMA = {
                                               "gauge); fixed: at a fixed x"},
                 "awas_gauge_distance": dict(_NUM_OR_NULL, default=None,
                                             description="[m]; follow: from the moving face, "
-                                                        "default 2 h + dp; fixed: from the "
+                                                        "default 2 h_SPH + dp (smoothing length); fixed: from the "
                                                         "mean face, default S/2 + 5 dp"),
                 "drift_periods": dict(_NONNEG, default=5.0,
                                       description="leak time of the AWAS integral [T]; 0 off"),

@@ -24,7 +24,7 @@ flume:
     ramp_periods: 2
     absorption: awas        # AWAS active absorption at the paddle
     awas_gauge: follow      # the gauge rides in front of the moving face ("fixed": at a fixed x)
-    awas_gauge_distance: null   # m; null = 2 h + dp from the moving face (fixed: S/2 + 5 dp
+    awas_gauge_distance: null   # m; null = 2 h_SPH + dp (smoothing length, not depth) from the moving face (fixed: S/2 + 5 dp
                                 # from the mean face)
     drift_periods: 5        # leak time of the AWAS integral (drift correction)
     update_steps: 10        # paddle velocity updated about every 10 solver steps

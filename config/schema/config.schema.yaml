@@ -103,7 +103,7 @@ properties:
       sets:
         type: [object, "null"]
         default: null
-        description: "named sediment variants, each a mapping of dotted keys of sediment.config to values (and optionally bed_extent_wavelengths or duration_periods, which then override sediment.bed_extent_wavelengths or sediment.duration_periods for that set); null: one set 'base' (none when a sweep is given)"
+        description: "named sediment variants, each a mapping of dotted keys of sediment.config to values (and optionally bed_extent_wavelengths or duration_periods, which then override sediment.bed_extent_wavelengths or sediment.duration_periods for that set, and extends: <set>, which continues that set's finished run to this set's longer duration_periods instead of starting over); null: one set 'base' (none when a sweep is given)"
   sweep:
     type: [object, "null"]
     default: null
