@@ -165,7 +165,7 @@ def test_default_damping_on_packed_patch_stays_bounded():
     assert max(ke) < 1e-12 and ke[-1] <= ke[0] + 1e-20
 
 
-def test_parallel_equals_serial():
+def test_parallel_equals_serial(two_numba_threads):
     cfg = config.validate({"bed": {"x1": 0.06, "thickness": 0.012, "seed": 5}})
     from sediment_stage.bed import initial_packing
     x, z, fixed, zb = initial_packing(cfg)

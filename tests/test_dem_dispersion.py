@@ -154,7 +154,7 @@ def test_dispersion_off_is_the_stored_field_and_bad_model_is_refused(tmp_path):
         config.validate({"fluid": {"turbulent_dispersion": {"model": "eddy"}}})
 
 
-def test_dispersion_two_threads_equal_one(tmp_path):
+def test_dispersion_two_threads_equal_one(tmp_path, two_numba_threads):
     """The normals are a function of (seed, grain, step), not of a generator's state, so the
     parallel kernel gives the serial result (to the round-off of the pair sums' order)."""
     from sediment_stage.bed import initial_packing, make_system

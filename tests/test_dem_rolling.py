@@ -78,7 +78,7 @@ def test_free_rolling_sphere_keeps_its_speed():
     assert np.all(np.abs(v - 0.05) < 1e-4 * 0.05)
 
 
-def test_rolling_moments_two_threads_equal_one():
+def test_rolling_moments_two_threads_equal_one(two_numba_threads):
     """From a bed settled with the moments on (the loose start's impacts would amplify the
     round-off difference of the two summation orders), 1 and 2 threads agree to round-off."""
     cfg = config.validate({"bed": {"x1": 0.06, "thickness": 0.012, "seed": 5},
