@@ -70,14 +70,12 @@ def _merge(a: dict, b: dict) -> dict:
 # one point
 # ---------------------------------------------------------------------------------------------
 def _failure(exc) -> dict:
-    from fluid_stage.simulation import HEALTH_NAMES, HealthError
-    if isinstance(exc, HealthError):
-        return dict(status="unstable", stable=False, t_fail=float(getattr(exc, "time", math.nan)),
-                    step_fail=int(getattr(exc, "step", -1)),
-                    guard=f"HealthError: {HEALTH_NAMES.get(getattr(exc, 'code', -1), '?')}",
-                    diagnostic=str(exc))
-    return dict(status="unstable", stable=False, t_fail=math.nan, step_fail=-1,
-                guard=type(exc).__name__, diagnostic=str(exc))
+    """The row of a point the solver's health guards stopped (a HealthError)."""
+    from fluid_stage.simulation import HEALTH_NAMES
+    return dict(status="unstable", stable=False, t_fail=float(getattr(exc, "time", math.nan)),
+                step_fail=int(getattr(exc, "step", -1)),
+                guard=f"HealthError: {HEALTH_NAMES.get(getattr(exc, 'code', -1), '?')}",
+                diagnostic=str(exc))
 
 
 def flume_point_plan(spec: dict):
@@ -118,9 +116,12 @@ def check_points(points: dict) -> None:
 
 def run_flume_point(spec: dict, threads=1, keep=None) -> dict:
     """A standing-wave or stability point: run the flume, score it from its field file."""
+    from fluid_stage import flume as F
     from fluid_stage.flume_validation import analyse
+    from fluid_stage.simulation import HealthError
     periods = int(spec.get("periods", 9))
     plan = flume_point_plan(spec)
+    spinup = int(plan.section["run"]["spinup_periods"])
     row = dict(study=spec["study"], name=spec.get("name", ""), knob=spec.get("knob", ""),
                value=str(spec.get("value", "")), knobs=spec.get("knobs"), case=plan.case_name, dp=plan.dp,
                H_over_dp=plan.H / plan.dp, periods=periods, threads=threads,
@@ -130,7 +131,8 @@ def run_flume_point(spec: dict, threads=1, keep=None) -> dict:
         cpu0, wall0 = time.process_time(), time.perf_counter()
         try:
             s = F.run_flume(plan, out, threads=threads)
-        except Exception as exc:            # the guards' diagnostic is the result here
+        except HealthError as exc:          # the guards' diagnostic is the result here; any
+            # other exception is a defect of the study, not a data point: it propagates
             row.update(wall_s=time.perf_counter() - wall0, cpu_s=time.process_time() - cpu0,
                        error=math.nan, **_failure(exc))
             return row
@@ -160,6 +162,7 @@ def run_dambreak_point(spec: dict, threads=1) -> dict:
     from fluid_stage import diagnostics as D
     from fluid_stage.io import read_snapshots
     from fluid_stage.run import run_scene
+    from fluid_stage.simulation import HealthError
     n_across = int(spec.get("particles_across", 20))
     cfg = dambreak_point_config(spec)
     row = dict(study="dambreak", name=spec.get("name", ""), knob=spec.get("knob", ""),
@@ -170,7 +173,7 @@ def run_dambreak_point(spec: dict, threads=1) -> dict:
         cpu0, wall0 = time.process_time(), time.perf_counter()
         try:
             summary = run_scene(cfg, out, threads=threads, progress_interval_s=30.0)
-        except Exception as exc:
+        except HealthError as exc:
             row.update(wall_s=time.perf_counter() - wall0, cpu_s=time.process_time() - cpu0,
                        error=math.nan, **_failure(exc))
             return row

@@ -84,7 +84,33 @@ def test_unstable_edge_cases_are_stopped_by_the_guards(cfl):
     assert row["status"] == "unstable" and row["stable"] is False
     assert row["guard"].startswith("HealthError")
     assert "health check failed" in row["diagnostic"] and "particle" in row["diagnostic"]
+    # 0.2142 s: t_end of config/scenes/dambreak_validation.yaml (the guard stops it before)
     assert 0 < row["t_fail"] < 0.2142 and math.isnan(row["error"])
+
+
+def test_a_flume_point_runs_and_is_scored():
+    """A coarse stability point (dp 0.025 m, H/dp 2, 3 periods of spin-up + 1 scored) runs the
+    flume and scores its standing wave; at this resolution the wave is 10 % low at the wall and
+    14 % at the node (measured 0.897, 0.858), so the scores are checked for range, not accuracy."""
+    row = S.run_point({"study": "stability", "case": "xie1", "periods": 4, "spinup": 3,
+                       "set": {"dp": 0.025}})
+    assert row["status"] == "ok" and row["stable"] is True and row["guard"] == "", row
+    assert row["t_end"] == pytest.approx(4 * 1.17, rel=1e-6) and row["steps"] > 1000
+    assert 0.7 < row["wall_range_ratio"] < 1.1 and 0.7 < row["node_velocity_ratio"] < 1.1
+    assert row["error"] == max(row["err_range"], row["err_node_u"])
+
+
+def test_a_study_defect_is_raised_not_recorded_as_an_unstable_point(monkeypatch):
+    """Only the solver's health guards make an "unstable" row; any other exception (here a
+    NameError, as a broken study once gave every flume point) stops the job."""
+    from fluid_stage import flume as F
+
+    def broken(*a, **k):
+        raise NameError("name 'F' is not defined")
+    monkeypatch.setattr(F, "run_flume", broken)
+    with pytest.raises(NameError):
+        S.run_point({"study": "stability", "case": "xie1", "periods": 4, "spinup": 3,
+                     "set": {"dp": 0.025}})
 
 
 def test_stable_point_scores_against_martin_moyce(tmp_path):
