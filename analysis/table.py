@@ -13,7 +13,7 @@ over it, and the checks.
 
 Trend in relative depth (:func:`kh_trend`, written next to the table as ``<table>.trend.json``): the
 across-case fit Q/H = a / sinh(kh)^p of the identified equilibria S_eq (one per case, its longest
-record) and of Zs,m per record length, the form of Xie's S/H = 0.4 / sinh(kh)^1.35 (REFERENCE X2), with
+record) and of Zs,m per record length, the form of Xie's S/H = 0.4 / sinh(kh)^1.35 (REFERENCE X1), with
 the standard error and 95 % interval of p, so that "the model's slope in kh" is a number with its
 uncertainty rather than a reading of Fig. 9.
 
@@ -118,7 +118,7 @@ def row_of(m):
 
 # two-sided 95 % quantiles of Student's t for 1..10 degrees of freedom (any table of t)
 _T975 = (12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228)
-XIE_SLOPE = 1.35          # REFERENCE X2: S/H = 0.4 / sinh(kh)^1.35
+XIE_SLOPE = 1.35          # REFERENCE X1: S/H = 0.4 / sinh(kh)^1.35
 XIE_COEFF = 0.4
 
 

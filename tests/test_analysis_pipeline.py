@@ -83,11 +83,11 @@ def test_case_metrics_match_the_prescribed_answers(case_run):
         assert fl["crest_height"] == pytest.approx(zs.max() - zs.min(), abs=0.3 * D)
     # Zs ∝ t^0.5 by construction: the fit on the per-snapshot series recovers the exponent
     assert b["power_law_instantaneous"]["b"] == pytest.approx(0.5, abs=0.03)
-    # the equilibrium fit is recorded, and S_eq is given only when identified
+    # the equilibrium fit is recorded; Zs ∝ t^0.5 still grows at the end of the record, so the
+    # known answer is "no equilibrium identified" and no S_eq
     sat = b["saturation"]
-    assert sat["n"] > 3 and sat["tau_fit"] > 0 and sat["identified"] == (b["S_eq"] is not None)
-    if sat["identified"]:
-        assert b["S_eq"] == pytest.approx(sat["s_eq"] * CASE["H"], rel=1e-12)
+    assert sat["n"] > 3 and sat["tau_fit"] > 0
+    assert sat["identified"] is False and b["S_eq"] is None, sat
     # a synthetic file represents no lab grain: no bed clock, no lab time scale
     assert b["bed_clock_factor"] is None and b["T_s_lab_periods"] is None
     # the period-averaged series: trailing one-period mean of the prescribed a(t) (bed.py docstring)
@@ -193,10 +193,8 @@ def test_table_across_cases_and_cross_case_figures(case_run, tmp_path, capsys):
     assert float(rows[0]["node_excursion"]) == pytest.approx(A, rel=1e-6)
     assert float(rows[0]["measured_Zs_m_over_A"]) == pytest.approx(0.013 / A, rel=1e-6)
     assert float(rows[1]["S_eq_over_A"]) == pytest.approx(0.02 / A, rel=1e-6)
-    if m["bed"].get("S_eq"):
-        assert float(rows[0]["S_eq_over_A"]) == pytest.approx(m["bed"]["S_eq"] / A, rel=1e-5)
-    else:
-        assert rows[0]["S_eq_over_A"] == ""
+    # the synthetic record identifies no equilibrium (above), so its S_eq/A cell is empty
+    assert m["bed"]["S_eq"] is None and rows[0]["S_eq_over_A"] == ""
     for key in ("fig08", "fig09", "fig10", "fig15", "fig16"):
         assert (tmp_path / "figs" / f"{key}.png").exists() and not (tmp_path / "figs" / f"{key}.pdf").exists()
     # the trend file: one case only, so no slope (said, not fitted)

@@ -57,6 +57,36 @@ def test_restitution_E1(zeta):
     assert e == pytest.approx(restitution_linear(zeta), rel=0.01)
 
 
+def _collide_clipped(zeta, kn=1e4):
+    """Head-on pair with ``clip_tension`` (normal force F >= 0: the contact ends when F = 0,
+    before the overlap is gone); restitution from the velocities once both are apart."""
+    m_eff = M / 2
+    cn = damping_coefficient(zeta, m_eff, kn)
+    w0 = math.sqrt(kn / m_eff)
+    s = DemSystem([0.0, 1.002 * D], [0.0, 0.0], D, [0, 0], RHO_S,
+                  ContactParams(kn, 0.0, cn, 0.0, 0.0, 0.0, 0.0, clip_tension=True),
+                  Domain(-1, 1, -1), (2.0 / w0) / 200, gravity=0.0)
+    v0 = 0.1
+    s.set_velocity(vx=[v0, -v0])
+    touched = False
+    for _ in range(20000):
+        s.advance(1)
+        gap = s.x[1] - s.x[0] - D
+        touched |= gap < 0
+        if touched and gap > 0:
+            break
+    assert touched and gap > 0, "the pair never separated"
+    return (s.vx[1] - s.vx[0]) / (2 * v0)
+
+
+@pytest.mark.parametrize("zeta, e_ref", [(0.3, 0.4510), (0.5, 0.2984), (1.0, 0.1353),
+                                         (math.sqrt(2), 0.0827)])
+def test_restitution_with_clipped_tension_E3(zeta, e_ref):
+    # REFERENCE E3 and its "ends at F = 0" row: e = exp(-2) = 0.1353 at critical damping,
+    # 0.0827 at zeta = sqrt(2) (the paper's alpha = 1 pair), 0.2984 at 0.5, 0.4510 at 0.3; +-0.005
+    assert _collide_clipped(zeta) == pytest.approx(e_ref, abs=0.005)
+
+
 @pytest.mark.parametrize("zeta", [0.0, 0.3, 0.6])
 def test_contact_time_E2(zeta):
     _, t_c, tc_exact = _collide(zeta)
@@ -161,8 +191,9 @@ def test_default_damping_on_packed_patch_stays_bounded():
     for _ in range(10):
         s.advance(2000)
         ke.append(s.kinetic_energy())
-    # a packed patch under gravity relaxes: KE decays to ~0 and never grows
-    assert max(ke) < 1e-12 and ke[-1] <= ke[0] + 1e-20
+    # a packed patch under gravity relaxes: KE decays to ~0 and never grows (each sample at
+    # most the one before, to 1e-20 J of round-off)
+    assert max(ke) < 1e-12 and np.all(np.diff(ke) <= 1e-20), ke
 
 
 def test_parallel_equals_serial(two_numba_threads):

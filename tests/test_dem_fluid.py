@@ -89,11 +89,30 @@ def test_exposure_buried_grain_gets_under_5_percent_of_exposed_drag(tmp_path):
 
 
 @pytest.mark.parametrize("scaling", ["velocity", "gravity", "gravity_viscosity"])
-def test_model_grain_shields_number_equals_lab_grain(scaling):
+def test_model_grain_shields_number_equals_lab_grain(scaling, tmp_path):
     """DESIGN §5.2: for the same flow (u*), the 4 mm model grain's Shields number under the
-    scaling equals the 0.12 mm lab grain's, measured from what the engine applies: the shear
-    force rho (s_v u*)^2 on the grain's projected area over its net weight is 3/2 theta."""
+    scaling equals the 0.12 mm lab grain's, from the engine's own parameters: the shear force
+    rho (s_v u*)^2 on the grain's projected area over the net weight the engine integrates is
+    3/2 theta. That the engine applies s_v and the scaled nu to the flow it samples is checked
+    first: the drag it puts on a grain at rest in a uniform flow U is rho/2 C_D(Re) (pi/4) D^2
+    (s_v U)^2 with Re = s_v U D / nu_model and the paper's C_D = 0.4 + 24/Re (Eqs. 19-21)."""
     lab = 1.2e-4
+    U = 0.2
+    eff0 = effective_parameters(scaling, D, lab)
+    f = uniform_field(tmp_path / "u.nc", U=U, x=(-0.01, 0.05), z=(-0.05, 0.05))
+    cfg0 = config.validate({"bed": {"x0": 0.0, "x1": 10 * D, "far_end": "periodic"},
+                            "fluid": {"source": "series"}})
+    src = FluidSource(f, cfg0, 0.0, 10 * D, D)
+    probe = DemSystem([0.02], [0.0], D, [0], 2650.0, config.contact_parameters(cfg0),
+                      Domain(0.0, 10 * D, -1), 4.5e-6, gravity=eff0.gravity,
+                      fluid=FluidParams(on=True, submerged=True, nu=eff0.nu, lift_model="none",
+                                        exposure="none", velocity_scale=eff0.velocity_scale))
+    fx, _ = probe.probe_fluid_force(src.bracket(0.0))
+    src.close()
+    u_m = eff0.velocity_scale * U
+    re = u_m * D / eff0.nu
+    assert fx[0] == pytest.approx(500.0 * (0.4 + 24.0 / re) * math.pi / 4 * D ** 2 * u_m ** 2,
+                                  rel=1e-6)
     eff = effective_parameters(scaling, D, lab)
     fl = FluidParams(on=True, submerged=True, nu=eff.nu, velocity_scale=eff.velocity_scale)
     cp = config.contact_parameters(config.validate({}))

@@ -7,7 +7,13 @@ A 30° start compacts (the lattice is 1.2 D apart) to about 19° whatever the co
 rolling-resistance test starts at 60°: there μ_r = 0 gives 16.5–18.3° (seeds 0–3, the same
 repose) and the EPSD2 moment with μ_r = 0.2 25–29° (mean 27.4°), 0.3 30–36° (32.2°), 0.5 32–42°
 (36.0°): about the repose of natural sand (30–34°) from μ_r ≈ 0.2 on (Ai et al. 2011 report the
-same rise). (With the moment in a pass of its own, before it moved into the pair pass, the
+same rise, no number taken from them here).
+
+The bands are regression bounds around these measurements, not a literature tolerance: no source
+at hand gives a repose angle for this disc heap's set-up, so what the tests can fail on is a
+heap outside a generous band around the recorded seeds (12–28° and 12–24° hold seeds 0–3 of
+μ_r = 0 with margin; 22–40° and the 1.3× rise hold seed 0 of μ_r = 0.2, 29.1° against 16.5°),
+a heap that spreads with friction, or one that does not spread without it. (With the moment in a pass of its own, before it moved into the pair pass, the
 round-off order differed and the four heaps gave 24–36°, 27–32°, 29–44°, means 28.1, 29.5, 36.9°.)
 """
 import math
