@@ -3,7 +3,8 @@
 Everything is computed from the file alone (the analysis never needs the solver):
 
 * ``wall_range_per_period``: crest-to-trough range of the gauge nearest the wall in each whole
-  period of ``eta_history`` over 2H |cos k x_g| (W4: 1 +- 0.10);
+  period of ``eta_history`` over 2H |cos k x_g| (W4: 1 +- 0.10 for xie1, +- 0.15 for the
+  nonlinear xie2-xie4, :func:`wall_range_tolerance`; recorded as ``W4_tolerance``);
 * ``steadiness``: over the converged periods, (max - min)/mean of the per-period wall range
   (< 0.10 over >= 5 consecutive periods); ``steady_tail_*``: the longest run of consecutive
   periods ending with the last one that meets that bound, and W4 over it;
@@ -40,6 +41,26 @@ log = logging.getLogger("fluid_stage.flume")
 TOLERANCES = dict(wall_range_rel=0.10, node_position_in_L=0.05, node_velocity_rel=0.15,
                   steadiness_rel=0.10, steady_periods_min=5, reflection_min=0.90,
                   streaming_factor=2.0)
+
+# W4 per case, REFERENCE §9 W4: "SPH: +-10 % (+-15 % for cases 2-4, nonlinear)"; the Stokes-2
+# bound-harmonic ratio a2/a1 is 0.105 / 0.181 / 0.164 / 0.225 (REFERENCE §1). Keyed by the
+# case name and by the REFERENCE §1 table's (T [s], H [m], h [m]) of Xie tests 1-4.
+W4_CASE_TOLERANCES = {"xie1": 0.10, "xie2": 0.15, "xie3": 0.15, "xie4": 0.15}
+_W4_REFERENCE_CASES = {(1.17, 0.050, 0.30): "xie1", (1.32, 0.075, 0.30): "xie2",
+                       (1.53, 0.055, 0.30): "xie3", (1.86, 0.055, 0.30): "xie4"}
+
+
+def wall_range_tolerance(case, T, H, h):
+    """W4 relative tolerance and where it came from: the case name when it is one of
+    REFERENCE's Xie cases, else the REFERENCE case whose (T, H, h) match to 1e-6 relative,
+    else the linear-case value ``TOLERANCES["wall_range_rel"]`` (the stricter one)."""
+    name = str(case or "")
+    if name in W4_CASE_TOLERANCES:
+        return W4_CASE_TOLERANCES[name], f"case name {name}"
+    for (Tr, Hr, hr), ref in _W4_REFERENCE_CASES.items():
+        if all(math.isclose(a, b, rel_tol=1e-6) for a, b in ((T, Tr), (H, Hr), (h, hr))):
+            return W4_CASE_TOLERANCES[ref], f"T, H, h of REFERENCE {ref}"
+    return TOLERANCES["wall_range_rel"], "default (not a REFERENCE case)"
 
 
 def read_field(path):
@@ -126,11 +147,12 @@ def analyse(path, figure=None, partial=False) -> dict:
             with netCDF4.Dataset(path) as ds:
                 d["fluid_fraction_cycle"] = np.ma.filled(
                     ds["fluid_fraction"][:].astype(float), np.nan)[sel]
-    tol = TOLERANCES
+    w4_tol, w4_src = wall_range_tolerance(A.get("case"), T, H, h)
+    tol = dict(TOLERANCES, wall_range_rel=w4_tol)
     res = dict(case=A["case"], source=A["source"], path=str(path), T=T, H=H, h=h, L=L,
                dp=float(A["dp"]), paddle_x=float(A["paddle_x"]), converged_t0=t0,
                converged_t1=t1, checker="partial (not checked)" if partial else "pass",
-               tolerances=tol,
+               tolerances=tol, W4_tolerance=w4_tol, W4_tolerance_source=w4_src,
                wall_per_sim_s=float(A.get("wall_per_sim_s", float("nan"))),
                n_particles=int(A.get("n_particles", 0)), threads=int(A.get("threads", 0)),
                # "none" for the solver's own field; else S1 below scores the near-bed closure
@@ -283,7 +305,8 @@ def _figure(path, res, th, eh, gx, env, x, u_mean, rows, H, L, k, omega, h):
     a = ax[0, 1]
     per = np.arange(1, len(res["wall_range_ratio_per_period"]) + 1)
     a.plot(per, res["wall_range_ratio_per_period"], "o-")
-    a.axhspan(0.9, 1.1, color="g", alpha=0.15, label="W4 +-10 %")
+    w4 = res["W4_tolerance"]
+    a.axhspan(1 - w4, 1 + w4, color="g", alpha=0.15, label=f"W4 +-{100 * w4:.0f} %")
     a.axvline(res["converged_t0"] / res["T"] + 0.5, color="k", ls="--", label="spin-up end")
     a.set(xlabel="period", ylabel="range at wall / 2H", title="per-period range at the wall")
     a.legend()

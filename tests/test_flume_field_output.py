@@ -6,7 +6,9 @@ of REFERENCE S1 in the lowest rows), through the same two probes the flume uses
 (``surface_height``, ``interpolate_grid``). The recorder must write a file that passes the
 contract checker, with u_cycle equal to the phase average, and the analysis must recover
 W3 (node at L/4), W4 (range 2H at the wall), W5 (U_b at the node), W6 (K_r) and S1
-(streaming ratio 1) to tight tolerances, and fail where the input is built to fail.
+(streaming ratio 1) to tight tolerances, and fail each check where the input is built to fail
+it (partial reflection; node moved, u scaled, streaming reversed, wall range 0.8 x 2H) while
+the checks whose input is untouched still pass.
 """
 import math
 
@@ -17,22 +19,33 @@ import pytest
 from field_contract import check_field_file
 from fluid_stage import flume as F
 from fluid_stage.field_output import FieldRecorder, Gauges, PhaseAverager, Probes
-from fluid_stage.flume_validation import analyse
+from fluid_stage import wave_theory as wt
+from fluid_stage.flume_validation import analyse, wall_range_tolerance
 
 
 class StandingWaveSim:
-    """Analytic stand-in for Simulation: incident (toward -x) + K x reflected linear wave."""
+    """Analytic stand-in for Simulation: incident (toward -x) + K x reflected linear wave.
 
-    def __init__(self, H, T, h, k, K=1.0, streaming=True):
+    Knobs that spoil one input of the analysis at a time (fail branches): ``eta_scale`` scales
+    the surface (gauges) only, ``eta_wavelength_factor`` stretches the surface's wavelength
+    only (moves its node), ``u_wave_scale`` scales the oscillatory u only, ``streaming_sign``
+    flips the added edge streaming."""
+
+    def __init__(self, H, T, h, k, K=1.0, streaming=True, eta_scale=1.0,
+                 eta_wavelength_factor=1.0, u_wave_scale=1.0, streaming_sign=1.0):
         self.H, self.T, self.h, self.k, self.K = H, T, h, k, K
         self.om = 2 * math.pi / T
         self.t = 0.0
         self.streaming = streaming
+        self.eta_scale = eta_scale
+        self.k_eta = k / eta_wavelength_factor
+        self.u_wave_scale = u_wave_scale
+        self.streaming_sign = streaming_sign
 
     def eta(self, x):
-        a = 0.5 * self.H
-        return a * np.cos(self.k * x + self.om * self.t) + self.K * a * np.cos(
-            self.k * x - self.om * self.t)
+        a = 0.5 * self.H * self.eta_scale
+        k = self.k_eta
+        return a * np.cos(k * x + self.om * self.t) + self.K * a * np.cos(k * x - self.om * self.t)
 
     def surface_height(self, gauge_x, z_bottom=None, z_top=None, dz_sample=None,
                        from_bottom=False):
@@ -43,31 +56,33 @@ class StandingWaveSim:
     def interpolate_grid(self, gx, gz):
         k, om, h, a = self.k, self.om, self.h, 0.5 * self.H
         X, Z = np.meshgrid(gx, gz)
-        c = om / k
-        # u of a wave travelling -x (cos(kx + wt)) is -c eta_i cosh kz / ... (linear theory)
+        # linear progressive wave eta = a cos(theta) (z from the bed): u = a w cosh kz / sinh kh
+        # cos(theta), w = a w sinh kz / sinh kh sin(theta) for theta = kx - wt (toward +x);
+        # toward -x (theta = kx + wt) both u and w change sign. Sum with K = 1: REFERENCE §1,
+        # u = H w cosh kz/sinh kh sin kx sin wt, w = -H w sinh kz/sinh kh cos kx sin wt.
         fac = om / math.sinh(k * h) * np.cosh(k * Z)
         u = -a * fac * np.cos(k * X + om * self.t) + self.K * a * fac * np.cos(k * X - om * self.t)
+        u = self.u_wave_scale * u
         fw = om / math.sinh(k * h) * np.sinh(k * Z)
-        w = -a * fw * np.sin(k * X + om * self.t) - self.K * a * fw * np.sin(k * X - om * self.t)
-        del c
+        w = -a * fw * np.sin(k * X + om * self.t) + self.K * a * fw * np.sin(k * X - om * self.t)
         if self.streaming:
             us = -0.375 * self.H ** 2 * om * k / math.sinh(k * h) ** 2 * np.sin(2 * k * X)
-            u = u + np.where(Z < 0.05 * h, us, 0.0)
+            u = u + self.streaming_sign * np.where(Z < 0.05 * h, us, 0.0)
         frac = np.clip(0.5 + (h + self.eta(X) - Z) / 0.005, 0.0, 1.0)
         u = np.where(frac > 0, u, 0.0)
         w = np.where(frac > 0, w, 0.0)
         return u, w, frac
 
 
-def _record(tmp_path, K=1.0, name="f.nc", spinup=1, stored=5, fpp=20):
+def _record(tmp_path, K=1.0, name="f.nc", spinup=1, stored=5, fpp=20, case="xie1", **spoil):
     sec = {"run": {"spinup_periods": spinup, "stored_periods": stored, "frames_per_period": fpp},
            "grid": {"dx": 0.02, "dz": 0.01}}
-    plan = F.plan_from_args(None, "xie1", sec)
+    plan = F.plan_from_args(None, case, sec)
     opt = F.solver_options_for(plan.section, plan.h)
     wm = F.make_wavemaker(plan)
     attrs = F.file_attributes(plan, opt, wm, {"n_fluid": 0, "n_particles": 0},
                               {"flume": plan.section})
-    sim = StandingWaveSim(plan.H, plan.T, plan.h, plan.k, K=K)
+    sim = StandingWaveSim(plan.H, plan.T, plan.h, plan.k, K=K, **spoil)
     gauges = Gauges(plan.gauge_x, plan.h, 0.0, plan.h + 2 * plan.H)
     probes = Probes(plan.probe_x, plan.probe_z)
     out = tmp_path / name
@@ -94,13 +109,23 @@ def test_recorder_writes_a_contract_file_with_the_phase_average(tmp_path):
         assert ds["u"].chunking() == [1, plan.grid_z.size, plan.grid_x.size]
         assert ds.dimensions["time"].isunlimited()
         uc = ds["u_cycle"][:]
+        wc = ds["w_cycle"][:]
         nh = ds["eta_history"].shape[0]
         assert nh == 6 * 20 + 1                        # whole run, spin-up included
         # phase j of the cycle equals the (periodic) field at t0 + j T / N
-        for j in (0, 7):
+        X, Z = np.meshgrid(plan.grid_x, plan.grid_z)
+        for j in (0, 5, 7):                            # sin(wt) = 0, 1, 0.81 for w
             sim.t = plan.t_store0 + j * plan.T / 20
-            u, _, _ = sim.interpolate_grid(plan.grid_x, plan.grid_z)
+            u, w, frac = sim.interpolate_grid(plan.grid_x, plan.grid_z)
             assert np.allclose(uc[j], u, atol=2e-6)
+            assert np.allclose(wc[j], w, atol=2e-6)
+            # and w is REFERENCE §1's standing wave, -H w sinh kz/sinh kh cos kx sin wt (x
+            # from the wall, z from the bed), wherever the stand-in has water
+            w_th = wt.standing_wave_w(X, Z, sim.t, plan.H, plan.k, 2 * math.pi / plan.T, plan.h)
+            wet = frac > 0
+            assert np.count_nonzero(wet) > 0.5 * wet.size
+            assert j == 0 or np.abs(w_th[wet]).max() > 0.01   # not a comparison of zeros
+            assert np.allclose(wc[j][wet], w_th[wet], atol=2e-6)
         assert ds["probe_u"].shape == (5 * 20 + 1, plan.probe_x.size)
 
 
@@ -123,6 +148,7 @@ def test_analysis_recovers_the_standing_wave_numbers(tmp_path):
     # W4: range at the wall gauge 2H|cos k x_g| -> ratio 1 (frames T/20 sample the crest)
     assert r["wall_range_ratio_converged_mean"] == pytest.approx(1.0, abs=2e-3)
     assert r["W4_pass"] and r["steadiness_pass"] and r["steadiness_variation"] < 1e-3
+    assert r["W4_tolerance"] == 0.10                  # xie1, REFERENCE §9 W4
     # W3: envelope node at L/4 (gauges every L/20, parabolic refinement)
     assert abs(r["first_node_error_in_L"]) < 0.01 and r["W3_pass"]
     # W6: K_r = 1 and incident H = H
@@ -140,8 +166,60 @@ def test_analysis_measures_partial_reflection_and_fails_W6(tmp_path):
     r = analyse(out)
     assert r["reflection"]["reflection_coefficient"] == pytest.approx(0.8, abs=2e-3)
     assert not r["W6_pass"]
-    # the wall range is H (1 + K) = 0.9 x 2H: W4 at its limit, the node no longer at zero
+    # the wall range is H (1 + K) = 0.9 x 2H: exactly on W4's +-10 % edge (xie1), so W4_pass
+    # is not asserted here (its verdict rests on rounding; see the 0.8 x 2H test below)
     assert r["wall_range_ratio_converged_mean"] == pytest.approx(0.9, abs=3e-3)
+    assert r["W4_tolerance"] == 0.10
+    assert abs(abs(r["wall_range_ratio_converged_mean"] - 1) - r["W4_tolerance"]) < 3e-3
+    # the node is no longer at zero: envelope H (1 - K) / 2H = 0.1 (a gauge sits at L/4)
+    assert min(r["envelope_H_over_2H"]) == pytest.approx(0.1, abs=3e-3)
+
+
+VERDICTS = ("W3_pass", "W4_pass", "W5_pass", "W6_pass", "S1_sign_pass", "S1_factor2_pass",
+            "steadiness_pass")
+
+
+@pytest.mark.parametrize("spoil, failing, number, expected", [
+    # surface wavelength 1.32 L: its first node at 0.33 L, 0.08 L off L/4 (W3: +-0.05 L); the
+    # wall range (gauge at 0.018 L) stays within 0.3 % of 2H and u is untouched
+    (dict(eta_wavelength_factor=1.32), ("W3_pass",), "first_node_error_in_L", 0.08),
+    # oscillatory u x 0.8 (streaming untouched): node velocity ratio 0.8 (W5: +-15 %)
+    (dict(u_wave_scale=0.8), ("W5_pass",), "node_velocity_ratio", 0.8),
+    # edge streaming reversed: away from the antinodes, ratio -1 (S1 sign and factor 2)
+    (dict(streaming_sign=-1.0), ("S1_sign_pass", "S1_factor2_pass"), "streaming_ratio_to_LH",
+     -1.0),
+    # surface x 0.8: range at the wall 0.8 x 2H (W4 for xie1: +-10 %); node and K_r unchanged
+    (dict(eta_scale=0.8), ("W4_pass",), "wall_range_ratio_converged_mean", 0.8),
+], ids=["W3_node_moved", "W5_u_scaled", "S1_sign_reversed", "W4_wall_range_0.8"])
+def test_analysis_fails_the_check_whose_input_is_spoiled(tmp_path, spoil, failing, number,
+                                                         expected):
+    _, _, out = _record(tmp_path, name="spoiled.nc", **spoil)
+    r = analyse(out)
+    # 0.004: the parabolic node refinement on gauges every L/20 (measured 0.0835 for 0.08 L);
+    # the other three are exact to < 1e-3
+    assert r[number] == pytest.approx(expected, abs=0.004)
+    for v in VERDICTS:
+        assert r[v] is (v not in failing), (v, r[v])
+
+
+def test_W4_tolerance_is_per_case():
+    # REFERENCE §9 W4: +-10 % (+-15 % for cases 2-4, nonlinear)
+    assert wall_range_tolerance("xie1", 1.17, 0.05, 0.30)[0] == 0.10
+    for name in ("xie2", "xie3", "xie4"):
+        assert wall_range_tolerance(name, 0, 0, 0)[0] == 0.15
+    # no REFERENCE name: matched by (T, H, h) of REFERENCE §1's table
+    assert wall_range_tolerance("my_case", 1.53, 0.055, 0.30) == (0.15, "T, H, h of REFERENCE xie3")
+    assert wall_range_tolerance("my_case", 1.17, 0.05, 0.30)[0] == 0.10
+    assert wall_range_tolerance("my_case", 1.53, 0.06, 0.30)[0] == 0.10     # no match: strict
+
+
+def test_W4_uses_the_nonlinear_tolerance_for_xie2(tmp_path):
+    # range at the wall 0.88 x 2H: outside xie1's +-10 %, inside xie2's +-15 %
+    _, _, out = _record(tmp_path, name="xie2.nc", case="xie2", eta_scale=0.88)
+    r = analyse(out)
+    assert r["W4_tolerance"] == 0.15 and r["tolerances"]["wall_range_rel"] == 0.15
+    assert r["wall_range_ratio_converged_mean"] == pytest.approx(0.88, abs=1e-3)
+    assert r["W4_pass"] and r["steady_tail_W4_pass"]
 
 
 def test_sph_and_analytic_files_pass_the_same_checker(tmp_path):

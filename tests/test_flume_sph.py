@@ -30,12 +30,22 @@ COARSE = {"dp": 0.025, "run": {"spinup_periods": 0, "stored_periods": 1,
           "wavemaker": {"ramp_periods": 0.5}, "grid": {"dx": 0.05, "dz": 0.025}}
 
 
-def test_coarse_flume_generates_the_wave_and_writes_the_contract(tmp_path):
+def test_coarse_flume_generates_the_wave_and_writes_the_contract(tmp_path, monkeypatch):
     plan = F.plan_from_args(None, "xie1", dict(COARSE, wavemaker={"ramp_periods": 0.5,
                                                                    "absorption": "none"}))
     out = tmp_path / "coarse.nc"
-    # spy on the piston through the public run (the same loop as production)
+    # spy on the piston through the public run (the same loop as production); keep the
+    # Simulation the run builds to count its fluid particles at the end
+    built, real_build = [], F.build_flume
+
+    def spy_build(*a, **kw):
+        sim, info = real_build(*a, **kw)
+        built.append(sim)
+        return sim, info
+
+    monkeypatch.setattr(F, "build_flume", spy_build)
     s = F.run_flume(plan, out, threads=1)
+    assert len(built) == 1
     summ = check_field_file(out, require_cycle=True)
     assert summ["n_frames"] == 11 and summ["source"] == "wcsph"
     import netCDF4
@@ -45,7 +55,18 @@ def test_coarse_flume_generates_the_wave_and_writes_the_contract(tmp_path):
         xi = ds["paddle_xi"][:]
         eta = ds["eta_history"][:]
         gx = ds["gauge_x"][:]
-        assert int(ds.getncattr("n_fluid")) == s["n_fluid"]
+        n_fluid_file = int(ds.getncattr("n_fluid"))
+    # no particle lost: the fluid block [0, X_p] x [0, h] holds round(X_p/dp) round(h/dp)
+    # particles, and at the end of the run all of them are fluid, finite and in the domain
+    n_block = int(round(plan.paddle_x / plan.dp)) * int(round(plan.h / plan.dp))
+    final = built[0].state()
+    fl = final["kind"] == FLUID
+    x0, x1, z0, z1 = plan.domain
+    inside = (np.isfinite(final["x"]) & np.isfinite(final["z"]) & (final["x"] >= x0)
+              & (final["x"] <= x1) & (final["z"] >= z0) & (final["z"] <= z1))
+    assert built[0].t == pytest.approx(plan.t_end)
+    assert n_fluid_file == s["n_fluid"] == n_block == 1068     # 89 x 12 at dp = 0.025 m
+    assert np.count_nonzero(fl & inside) == n_block
     wm = F.make_wavemaker(plan)
     target = np.array([wm.target_displacement(t) for t in th])
     # without absorption the paddle is exactly the Biesel signal (float32 in the file)

@@ -3,13 +3,11 @@ on t_stop, and parallel = serial (CONVENTIONS: test parallel=True against a seri
 import copy
 from pathlib import Path
 
-import numba
 import numpy as np
 import pytest
 import yaml
 
 from fluid_stage import sph_loops as L
-from fluid_stage._jit import distinct_threads_seen
 from fluid_stage.scenes import build_scene, validate_scene
 from fluid_stage.simulation import Simulation
 
@@ -81,22 +79,47 @@ def test_moving_body_and_exact_stop_time():
     np.testing.assert_allclose(x_after - x_before, -0.2 * 0.01 + 0.1 * 0.005, rtol=0, atol=1e-12)
 
 
-@pytest.mark.skipif(numba.config.NUMBA_NUM_THREADS < 2, reason="needs >= 2 numba threads")
-def test_parallel_equals_serial():
-    """Gather-form loops without atomics: 2 threads give the 1-thread result (to 1e-10)."""
-    results = {}
-    default_threads = numba.get_num_threads()
-    for threads in (1, 2):
-        sim, _ = _scene("dambreak_coarse.yaml", threads=threads)
-        assert sim.threads == threads
-        if threads == 2:
-            assert distinct_threads_seen() == 2      # prange really runs on two threads
-        sim.advance(n_steps=60)
-        results[threads] = sim.state()
-        results[threads]["t"] = sim.t
-    a, b = results[1], results[2]
-    assert a["t"] == b["t"]
+# runs in a fresh interpreter with NUMBA_NUM_THREADS=2: numba fixes its pool size at import, so
+# the parallel path is exercised on a one-core runner too (two threads on one core are slower,
+# not wrong), and this process's thread count is never touched
+_PARALLEL_SCRIPT = r"""
+import sys
+import numpy as np
+sys.path.insert(0, sys.argv[2])
+from fluid_stage._jit import distinct_threads_seen
+from test_sph_probes_parallel import _scene
+out = {}
+for threads in (1, 2):
+    sim, _ = _scene("dambreak_coarse.yaml", threads=threads)
+    seen = distinct_threads_seen()
+    sim.advance(n_steps=60)
+    st = sim.state()
     for k in ("x", "z", "u", "w", "rho"):
-        scale = np.abs(a[k]).max()
-        assert np.abs(a[k] - b[k]).max() <= 1e-10 * scale, k
-    numba.set_num_threads(default_threads)
+        out[f"{k}{threads}"] = st[k]
+    out[f"t{threads}"] = sim.t
+    out[f"threads{threads}"] = sim.threads
+    out[f"seen{threads}"] = seen
+np.savez(sys.argv[1], **out)
+"""
+
+
+@pytest.mark.timeout(600)
+def test_parallel_equals_serial(tmp_path):
+    """Gather-form loops without atomics: 2 threads give the 1-thread result (to 1e-10)."""
+    import os
+    import subprocess
+    import sys
+    res = tmp_path / "parallel.npz"
+    env = dict(os.environ, NUMBA_NUM_THREADS="2")
+    r = subprocess.run([sys.executable, "-c", _PARALLEL_SCRIPT, str(res), str(ROOT / "tests")],
+                       cwd=ROOT, env=env, capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr[-3000:]
+    d = np.load(res)
+    # the thread count each run asked for, and the distinct threads prange really used
+    assert (int(d["threads1"]), int(d["seen1"])) == (1, 1)
+    assert (int(d["threads2"]), int(d["seen2"])) == (2, 2)
+    assert d["t1"] == d["t2"]
+    for k in ("x", "z", "u", "w", "rho"):
+        a, b = d[f"{k}1"], d[f"{k}2"]
+        scale = np.abs(a).max()
+        assert np.abs(a - b).max() <= 1e-10 * scale, k

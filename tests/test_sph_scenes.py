@@ -1,8 +1,10 @@
 """Scene runs of the WCSPH solver against reference numbers (REFERENCE.md §5).
 
 * Hydrostatic tank h = 0.3 m, coarse (dp = 15 mm), 20 acoustic periods 4h/c0 (1.4 s):
-  interior pressure within 2 % of rho0 g (h - z) (H1), max|u| < 0.01 sqrt(g h) (H4), every
-  particle present and inside the tank.
+  the interior pressure (particles more than 2 h_sph from walls, bed and surface) departs
+  from rho0 g (h - z) by less than 2 % of the bed pressure rho0 g h = 2943 Pa (H1: "+-2 %
+  interior"; not 2 % of the local rho0 g (h - z), which vanishes at the surface),
+  max|u| < 0.01 sqrt(g h) (H4), every particle present and inside the tank.
 * Martin & Moyce (1952) dam break n^2 = 2, coarse (20 particles across a): front Z(T) within
   +-0.15 of table A for T <= 2.5 allowing a start-time shift <= 0.2 for the gate removal (B1),
   never ahead of Ritter's Z = 1 + 2T (B3), residual column height within +-0.05 of table B (B2).

@@ -312,7 +312,12 @@ def test_steady_streaming_field_conserves_mass_and_meets_boundary_conditions(wit
     dudx = (wt.steady_streaming_u(x + d, z[None, :], H, k, om, h, delta)
             - wt.steady_streaming_u(x - d, z[None, :], H, k, om, h, delta)) / (2 * d)
     dwdz = np.gradient(w, z, axis=1)
-    assert np.max(np.abs(dudx + dwdz)[:, 2:-2]) < 2e-3 * abs(us) * k * (1 if delta is None else 1 / (k * delta))
+    # relative to max|du/dx|: np.gradient is O(dz^2), with dz = delta/200 in the layer,
+    # (1/200)^2 = 2.5e-5; measured 5.5e-6 with the layer and 7e-9 without (x-step 1e-6 to
+    # 1e-4 alike); 1e-4 leaves a factor 18 and catches a 1 % error in w
+    dudx_max = np.max(np.abs(dudx)[:, 2:-2])
+    assert dudx_max > abs(us) * k                                       # ~2 |us| k here
+    assert np.max(np.abs(dudx + dwdz)[:, 2:-2]) < 1e-4 * dudx_max
     # the edge value S1 at the bottom of the interior solution
     if delta is None:
         assert u[1, 0] == pytest.approx(us, rel=1e-9)
