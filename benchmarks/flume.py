@@ -93,6 +93,21 @@ def profile_step(sim, n=20):
         return {"unavailable": f"{type(exc).__name__}: {exc}"}
 
 
+def warm_up_recorder(sim, plan):
+    """Run once each kernel that :func:`fluid_stage.flume.run_flume` calls besides the step,
+    on the warm-up simulation, so that none compiles (or loads from numba's cache) inside the
+    timed run: the free-surface scan of the gauges (down from the top) and of the AWAS gauge
+    (up from the bed), the probes' and the field grid's ``interpolate_grid``, the health
+    summary of the progress line."""
+    from fluid_stage.field_output import Gauges, Probes
+    z_scan_top = min(plan.h + 2.5 * plan.H, plan.domain[3])      # as run_flume
+    Gauges(plan.gauge_x, plan.h, 0.0, z_scan_top).measure(sim)
+    Gauges([plan.awas_gauge_x], plan.h, 0.0, z_scan_top, from_bottom=True).measure(sim)
+    Probes(plan.probe_x, plan.probe_z).measure(sim)
+    sim.interpolate_grid(plan.grid_x, plan.grid_z)
+    sim.health_summary()
+
+
 def _threading_layer():
     """numba's threading layer of this process's parallel runs (the benchmark keeps numba's
     default choice, unlike the fluid CLI, which prefers workqueue)."""
@@ -129,9 +144,11 @@ def main(argv=None) -> int:
     plan = F.plan_from_args(None, "xie1", sec)
     if args.t_end is not None:
         plan.t_end = min(plan.t_end, plan.dt_frame * max(1, round(args.t_end / plan.dt_frame)))
-    # compile / cache-load warm-up on the same scene (not timed)
+    # compile / cache-load warm-up on the same scene (not timed): the step and the gauge, probe
+    # and grid kernels of run_flume's recorder, whose first frame is inside the timed wall
     sim, info = F.build_flume(plan, threads=args.threads)
     sim.advance(n_steps=3)
+    warm_up_recorder(sim, plan)
     prof = {}
     if args.profile:
         for th in sorted({1, args.threads}):

@@ -1,6 +1,7 @@
 """Speed against accuracy and the stability map of the DEM sediment stage (issue 6, DEM half).
 
     python -m benchmarks study_dem --what {tradeoff,stability,all} --out DIR [--quick] [--threads 1]
+    python -m benchmarks study_dem --what figures --out DIR     # charts from DIR/dem_tradeoff.csv
 
 Writes ``DIR/dem_stability.csv`` + ``.png/.pdf`` and ``DIR/dem_tradeoff.csv`` +
 ``DIR/dem_tradeoff_<study>.png/.pdf`` (one chart per reference), through the shared helpers of
@@ -50,7 +51,10 @@ against e_lin of the grain–wall ζ (``restitution_wall_ref``): bounded is not 
 * ``settling``: one grain from rest in still water (C_D = 0.4 + 24/Re, C_M = 0.5, no lift,
   no exposure), 0.5 s; ``error`` = |w(0.5 s) / w_s − 1|, w_s = 0.4571 m/s
   (:func:`fluid_forces.settling_velocity`, REFERENCE §6 F1); ``t99`` reported (F3: 0.24 s).
-  Contacts play no part: only Δt matters.
+  Contacts play no part: only Δt matters. The run carries the setting's k_n all the same,
+  because k_n decides which Δt the one-contact guard admits: the ``stiffness`` rows are the
+  settling error at the Δt a softer contact set runs at (up to 7.2e-5 s, beyond the paper
+  k_n's limit of 1.62e-5 s), the drag coupling's share of that knob's cost.
 * ``bedload``: a reduced version of :mod:`sediment_stage.validation` (same log-law channel,
   real pipeline: ``prepare_bed`` + ``run``): periodic bed 0.08 m long, 0.024 m thick, τ* = 0.4
   and 0.6, 1.5 s with 0.3 s spin-up; ``error`` = mean over τ* of |q*/q*_MPM − 1| with
@@ -372,11 +376,15 @@ def restitution_point(kn, dt, damping="ratio", zeta_n=0.3, threads=1, v0=0.2, ph
                 error=max(errs) if ok else math.nan, status=status, wall_s=wall, cpu_s=cpu)
 
 
-def settling_point(dt, threads=1, t_end=0.5):
-    """One grain settling from rest in still water (as tests/test_dem_fluid.py)."""
+def settling_point(dt, kn=None, threads=1, t_end=0.5):
+    """One grain settling from rest in still water (as tests/test_dem_fluid.py), with the
+    contact set ``kn`` (default the paper's k_n) at ``dt``. The grain touches nothing (the
+    bottom is 10 m below, it falls ~0.2 m), so k_n does not enter its motion; it only sets the
+    one-contact Δt limit DemSystem checks, i.e. whether this Δt is admissible at all."""
     from sediment_stage.engine import DemSystem, Domain, FluidParams, HealthError
     from sediment_stage.fluid_forces import settling_velocity
-    cfg, cp, guard = contact_config(paper_stiffness(), dt)
+    kn = paper_stiffness() if kn is None else kn
+    cfg, cp, guard = contact_config(kn, dt)
     fl = FluidParams(on=True, submerged=True, c_added_mass=0.5, lift_model="none",
                      drag_law="paper", exposure="none")
     w_ref = settling_velocity(D, RHO_S)
@@ -549,7 +557,7 @@ def tradeoff_point(study, knob, value, st, bench=None, threads=1):
     if study == "restitution":
         f = restitution_point(kn, dt, damping, zeta_n, threads=threads)
     elif study == "settling":
-        f = settling_point(dt, threads=threads)
+        f = settling_point(dt, kn, threads=threads)
     elif study == "bedload":
         from sediment_stage.config import ConfigError
         from sediment_stage.engine import HealthError
@@ -601,21 +609,35 @@ def tradeoff_study(out, quick=False, threads=1):
     for r in rows:
         r["pareto"] = r["pareto"] and r["role"] == "setting"
     csv = tradeoff.write_csv(rows, out / "dem_tradeoff.csv")
-    labels = {"restitution": "restitution error max |e/e_lin - 1| (E1)",
-              "settling": "settling error |w/w_s - 1| (F1, 0.4571 m/s)",
-              "bedload": "bed load error mean |q*/q*_MPM - 1|, tau* 0.4, 0.6"}
-    for study in dict.fromkeys(r["study"] for r in rows):
-        grp = [r for r in rows if r["study"] == study and r["role"] == "setting"]
-        noise = [r["error"] for r in rows if r["study"] == study and r["role"] == "noise"
-                 and r["error"] == r["error"]]
-        default = [r["error"] for r in grp if r["knob"] == "stiffness" and r["dt"] == PAPER_DT]
-        band = (f"; seed scatter {min(noise + default):.3g}-{max(noise + default):.3g}"
-                if noise else "")
-        tradeoff.speed_accuracy_figure(grp, out / f"dem_tradeoff_{study}",
-                                       f"DEM {study}: cost vs error{band}",
-                                       error_label=labels[study])
+    tradeoff_figures(rows, out)
     _cleanup(bench.work)
     return rows, csv
+
+
+TRADE_ERROR_LABELS = {"restitution": "restitution error max |e/e_lin - 1| (E1)",
+                      "settling": "settling error |w/w_s - 1| (F1, 0.4571 m/s)",
+                      "bedload": "bed load error mean |q*/q*_MPM - 1|, tau* 0.4, 0.6"}
+
+
+def tradeoff_figures(rows, out):
+    """``out/dem_tradeoff_<study>.png/.pdf`` from the speed-accuracy rows (as written, or as
+    read back from ``dem_tradeoff.csv``: ``--what figures``). Returns the PNG paths."""
+    def num(v):
+        return float(v) if v not in ("", None) else math.nan
+    out = Path(out)
+    paths = []
+    for study in dict.fromkeys(r["study"] for r in rows):
+        grp = [r for r in rows if r["study"] == study and r["role"] == "setting"]
+        noise = [num(r["error"]) for r in rows if r["study"] == study and r["role"] == "noise"]
+        default = [num(r["error"]) for r in grp
+                   if r["knob"] == "stiffness" and num(r["dt"]) == PAPER_DT]
+        band_vals = [e for e in noise + default if e == e]
+        band = (f"; seed scatter {min(band_vals):.3g}-{max(band_vals):.3g}"
+                if any(e == e for e in noise) else "")
+        paths.append(tradeoff.speed_accuracy_figure(grp, out / f"dem_tradeoff_{study}",
+                                                    f"DEM {study}: cost vs error{band}",
+                                                    error_label=TRADE_ERROR_LABELS[study]))
+    return paths
 
 
 def _cleanup(work):
@@ -629,7 +651,9 @@ def _cleanup(work):
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="python -m benchmarks study_dem",
                                  description=__doc__.splitlines()[0])
-    ap.add_argument("--what", choices=("tradeoff", "stability", "all"), default="all")
+    ap.add_argument("--what", choices=("tradeoff", "stability", "all", "figures"),
+                    default="all", help="figures: redraw the speed-accuracy charts from "
+                    "OUT/dem_tradeoff.csv (no runs)")
     ap.add_argument("--out", required=True)
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--threads", type=int, default=1)
@@ -640,6 +664,10 @@ def main(argv=None):
     threads = set_threads(args.threads)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
+    if args.what == "figures":
+        for p in tradeoff_figures(tradeoff.read_csv(out / "dem_tradeoff.csv"), out):
+            print(p)
+        return 0
     t0, c0 = time.perf_counter(), time.process_time()
     if args.what in ("stability", "all"):
         rows, csv = stability_map(out, args.quick, threads)

@@ -6,8 +6,11 @@ item 2), from the analysis outputs of workflow runs alone:
 
 Each ``--pair`` is a label, then the analysis directory of the full version (``REF_DIR``, with
 ``metrics.json`` and ``bed_profile.csv`` as ``python -m analysis case`` writes them) and of the
-shortcut (``RUN_DIR``), optionally with the Snakemake ``benchmark:`` TSVs of the rules whose
-cost the shortcut changes (several joined by ``+``; wall ``s`` and ``cpu_time`` summed).
+shortcut (``RUN_DIR``), optionally with the Snakemake ``benchmark:`` TSVs of its rules (several
+joined by ``+``; wall ``s`` and ``cpu_time`` summed): give both sides the same stages, fluid and
+sediment (``benchmark_fluid.tsv+benchmark_sediment.tsv``), so that the saving is that of the
+pipeline wherever the shortcut's cost lies. ``cost_stages`` names the stages summed and
+``saving_{wall,cpu}_{fluid,sediment}`` give the saving of each stage on its own.
 
 Per pair: Zs,m of both and the relative change (Zs,m as analysis/bed.py defines it: the largest
 erosion in [L/8, 3L/8] of the bed profile averaged over the final window), the shift of the
@@ -28,17 +31,31 @@ from pathlib import Path
 import numpy as np
 
 
-def _bench(paths):
-    """(wall s, cpu s) summed over Snakemake benchmark TSVs ('+'-joined), or (nan, nan)."""
-    if not paths:
-        return math.nan, math.nan
-    wall = cpu = 0.0
-    for p in paths.split("+"):
+def _stage(path):
+    """The stage a benchmark TSV times, from its name: benchmark_fluid.tsv -> fluid."""
+    name = Path(path).name
+    name = name[:-4] if name.endswith(".tsv") else name
+    return name[len("benchmark_"):] if name.startswith("benchmark_") else name
+
+
+def _bench_stages(paths):
+    """{stage: (wall s, cpu s)} summed over Snakemake benchmark TSVs ('+'-joined; {} when
+    none), the stage named by the file (:func:`_stage`)."""
+    stages = {}
+    for p in paths.split("+") if paths else ():
         with open(p) as fh:
             row = next(csv.DictReader(fh, delimiter="\t"))
-        wall += float(row["s"])
-        cpu += float(row.get("cpu_time") or "nan")
-    return wall, cpu
+        w0, c0 = stages.get(_stage(p), (0.0, 0.0))
+        stages[_stage(p)] = (w0 + float(row["s"]), c0 + float(row.get("cpu_time") or "nan"))
+    return stages
+
+
+def _bench(paths):
+    """(wall s, cpu s) summed over Snakemake benchmark TSVs ('+'-joined), or (nan, nan)."""
+    stages = _bench_stages(paths)
+    if not stages:
+        return math.nan, math.nan
+    return (sum(w for w, _ in stages.values()), sum(c for _, c in stages.values()))
 
 
 def _profile(d):
@@ -82,9 +99,17 @@ def compare(label, ref_dir, run_dir, ref_bench=None, run_bench=None) -> dict:
         row["profile_compared_x_over_L"] = f"{lo / L:.3f}-{hi / L:.3f}" if L == L else ""
     wr, cr = _bench(ref_bench)
     ws, cs = _bench(run_bench)
+    sr, ss = _bench_stages(ref_bench), _bench_stages(run_bench)
     row.update(wall_s_full=wr, wall_s_shortcut=ws, cpu_s_full=cr, cpu_s_shortcut=cs,
                saving_wall=wr / ws if ws and ws == ws else math.nan,
-               saving_cpu=cr / cs if cs and cs == cs else math.nan)
+               saving_cpu=cr / cs if cs and cs == cs else math.nan,
+               # which stages the costs sum (both sides must time the same ones)
+               cost_stages="+".join(sr) if set(sr) == set(ss) else
+               f"full: {'+'.join(sr) or '-'}; shortcut: {'+'.join(ss) or '-'}")
+    for stage in ("fluid", "sediment"):            # the per-stage savings, where both timed it
+        (w1, c1), (w2, c2) = sr.get(stage, (math.nan,) * 2), ss.get(stage, (math.nan,) * 2)
+        row[f"saving_wall_{stage}"] = w1 / w2 if w2 and w2 == w2 else math.nan
+        row[f"saving_cpu_{stage}"] = c1 / c2 if c2 and c2 == c2 else math.nan
     return row
 
 
@@ -105,7 +130,8 @@ def figure(rows, path):
     ax.axhline(5.0, color="r", ls="--", lw=0.8, label="issue-6 bound: |ΔZs,m| < 5 %")
     if xs:
         ax.set_xscale("log")
-    ax.set_xlabel("saving (wall of the full version / wall of the shortcut; 1 = not timed)")
+    ax.set_xlabel("saving (wall of the full version / wall of the shortcut, the stages in "
+                  "cost_stages;\n1 = not timed)", fontsize=8)
     ax.set_ylabel("|ΔZs,m| against the full version [%]")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)

@@ -18,18 +18,34 @@ import math
 from pathlib import Path
 
 
-def pareto_front(cost, error):
-    """Indices of the points no other point beats in both cost and error (lower is better
-    in both; NaN errors never on the front), sorted by cost."""
+PARETO_REL_TOL = 1e-9     # costs or errors this close are equal (round-off, not a trade-off)
+
+
+def _no_worse(a, b, rel_tol):
+    return a <= b or math.isclose(a, b, rel_tol=rel_tol, abs_tol=0.0)
+
+
+def _better(a, b, rel_tol):
+    return a < b and not math.isclose(a, b, rel_tol=rel_tol, abs_tol=0.0)
+
+
+def dominates(p, q, rel_tol=PARETO_REL_TOL):
+    """Whether point ``p`` = (cost, error) dominates ``q``: no worse in both (within the
+    relative tolerance ``rel_tol``) and better in one beyond it (lower is better in both)."""
+    return (_no_worse(p[0], q[0], rel_tol) and _no_worse(p[1], q[1], rel_tol)
+            and (_better(p[0], q[0], rel_tol) or _better(p[1], q[1], rel_tol)))
+
+
+def pareto_front(cost, error, rel_tol=PARETO_REL_TOL):
+    """Indices of the points no other point dominates (:func:`dominates`: lower is better in
+    both cost and error, values within ``rel_tol`` of each other count as equal, so errors
+    that differ by round-off do not put a costlier point on the front; NaN errors never on
+    the front), sorted by cost. Points equal within the tolerance in both are all kept."""
     pts = [(c, e, i) for i, (c, e) in enumerate(zip(cost, error))
            if c == c and e == e and math.isfinite(c) and math.isfinite(e)]
     pts.sort()
-    front, best = [], math.inf
-    for c, e, i in pts:
-        if e < best:
-            front.append(i)
-            best = e
-    return front
+    return [i for c, e, i in pts
+            if not any(dominates((c2, e2), (c, e), rel_tol) for c2, e2, _ in pts)]
 
 
 def mark_pareto(rows, group_keys=("study",), cost_key="cpu_s", error_key="error"):
@@ -90,7 +106,9 @@ def speed_accuracy_figure(rows, path, title, cost_key="cpu_s", error_key="error"
             if ei == ei:
                 ax.annotate(str(r["value"]), (ci, ei), fontsize=7, xytext=(3, 3),
                             textcoords="offset points")
-            else:
+            elif ci > 0 or not log_cost:
+                # a failed run at its cost; one refused before step 1 (cost 0) has no place
+                # on a log axis
                 ax.axvline(ci, color="0.7", lw=0.8, ls=":")
     cost = [float(r[cost_key]) for r in rows]
     err = [float(r[error_key]) if r.get(error_key) not in ("", None) else math.nan
@@ -98,9 +116,11 @@ def speed_accuracy_figure(rows, path, title, cost_key="cpu_s", error_key="error"
     front = pareto_front(cost, err)
     if front:
         ax.step([cost[i] for i in front], [err[i] for i in front], where="post", color="k",
-                lw=1.0, alpha=0.6, label="Pareto front")
-    if log_cost and any(math.isfinite(c) and c > 0 for c in cost):
+                lw=1.0, alpha=0.6, marker="o", mfc="none", ms=10, label="Pareto front")
+    positive = [c for c in cost if math.isfinite(c) and c > 0]
+    if log_cost and positive:
         ax.set_xscale("log")
+        ax.set_xlim(min(positive) / 1.5, max(positive) * 1.5)
     ax.set_xlabel(f"cost: {cost_key.replace('_', ' ')}")
     ax.set_ylabel(error_label)
     ax.set_title(title, fontsize=10)

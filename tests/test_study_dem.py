@@ -96,3 +96,27 @@ def test_quick_tradeoff_columns_and_default_errors(quick):
     assert float(rest["e_ref"]) == pytest.approx(0.3723, rel=1e-3)
     assert float(rest["error"]) < 0.2
     assert float(rest["error_mean"]) < 0.12
+
+
+def test_settling_runs_with_the_settings_stiffness():
+    """The stiffness knob's settling rows carry its soft k_n: the grain touches nothing, so
+    k_n only decides whether the one-contact guard admits the Δt. Δt = 7.2e-5 s is above the
+    paper k_n's limit (1.62e-5 s: refused before step 1) but Δt_c/20 of k_n = 845 N/m."""
+    dt = 7.2e-5
+    kn, label = study_dem._stiffness_value(dt)
+    row = study_dem.tradeoff_point("settling", "stiffness", label, dict(kn=kn, dt=dt))
+    assert row["status"] == "ok", row["status"]
+    assert row["kn"] == kn and float(row["dt_over_dtc"]) == pytest.approx(0.05)
+    assert row["error"] < 0.01 and row["cpu_s"] > 0                     # F1 within 1 %
+    paper = study_dem.settling_point(dt)                                 # the paper's k_n
+    assert paper["status"].startswith("DEM health check failed before step 1")
+    assert "k_n = 2.164e+05" in paper["status"]
+
+
+def test_tradeoff_figures_from_the_csv(quick, tmp_path):
+    """``--what figures`` redraws the speed-accuracy charts from dem_tradeoff.csv alone."""
+    (tmp_path / "dem_tradeoff.csv").write_bytes((quick / "dem_tradeoff.csv").read_bytes())
+    assert study_dem.main(["--what", "figures", "--out", str(tmp_path)]) == 0
+    for study in ("restitution", "settling"):
+        assert (tmp_path / f"dem_tradeoff_{study}.png").stat().st_size > 1000
+        assert (tmp_path / f"dem_tradeoff_{study}.pdf").stat().st_size > 1000

@@ -39,3 +39,28 @@ def test_shortcut_against_full_version(tmp_path):
     assert S.main(["--out", str(out), "--pair",
                    f"x={tmp_path / 'full'},{tmp_path / 'short'}"]) == 0
     assert out.exists() and out.with_suffix(".png").stat().st_size > 1000
+
+
+def test_saving_sums_fluid_and_sediment_stages(tmp_path):
+    """'+'-joined TSVs: the saving is that of the stages summed (here a shortcut whose whole
+    saving is in the fluid stage: 400 + 100 s against 100 + 100 s = 2.5x), and each stage's
+    saving is reported on its own."""
+    for name, fluid, sed in (("full", 400.0, 100.0), ("short", 100.0, 100.0)):
+        _case(tmp_path / name, 1.0, 0.012, 1.0)
+        for stage, wall in (("fluid", fluid), ("sediment", sed)):
+            (tmp_path / name / f"benchmark_{stage}.tsv").write_text(
+                "s\th:m:s\tmax_rss\tcpu_time\n" + f"{wall}\t0:00:01\t1\t{2 * wall}\n")
+    bench = {n: f"{tmp_path / n / 'benchmark_fluid.tsv'}+{tmp_path / n / 'benchmark_sediment.tsv'}"
+             for n in ("full", "short")}
+    r = S.compare("x", tmp_path / "full", tmp_path / "short", bench["full"], bench["short"])
+    assert r["wall_s_full"] == pytest.approx(500.0) and r["cpu_s_shortcut"] == pytest.approx(400.0)
+    assert r["saving_wall"] == pytest.approx(2.5) and r["saving_cpu"] == pytest.approx(2.5)
+    assert r["cost_stages"] == "fluid+sediment"
+    assert r["saving_wall_fluid"] == pytest.approx(4.0)
+    assert r["saving_cpu_sediment"] == pytest.approx(1.0)
+    # the sediment stage alone (as the freeze pairs): no fluid saving, the stages named
+    r = S.compare("x", tmp_path / "full", tmp_path / "short",
+                  str(tmp_path / "full" / "benchmark_sediment.tsv"),
+                  str(tmp_path / "short" / "benchmark_sediment.tsv"))
+    assert r["saving_wall"] == pytest.approx(1.0) and r["cost_stages"] == "sediment"
+    assert math.isnan(r["saving_wall_fluid"])
