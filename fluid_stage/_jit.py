@@ -69,9 +69,9 @@ def prefer_workqueue_threading_layer() -> str:
 
     The DEM does not use it: its two parallel regions per substep are short (~0.1 ms on the
     3,351-grain bed of ``config/paper.yaml``, 2 threads, this 2-core machine), and the
-    workqueue's sleeping workers make it 3.2x slower on a quiet machine (2,780 steps/s against
-    9,000 with OpenMP), while next to one other 1-thread job OpenMP is 5.7x slower (670 against
-    3,850). Snakemake does not oversubscribe the cores it is given, so the sediment CLI keeps
+    workqueue's sleeping workers make it 2.7x slower on a quiet machine, while next to one
+    other busy 1-thread job OpenMP is 1.8x slower (a 5k bed with fluid forcing:
+    ``python -m benchmarks dem_layers``, docs/validation/dem_threading_layers.json). Snakemake does not oversubscribe the cores it is given, so the sediment CLI keeps
     numba's default; on a shared machine set NUMBA_THREADING_LAYER=workqueue.
 
     The layer is process-wide and fixed at the first parallel launch; workqueue forbids nested
