@@ -2,7 +2,7 @@
 import importlib
 import sys
 
-NAMES = ("sph", "dem", "dem_layers", "flume", "study_sph", "study_dem", "study_shortcuts", "study_scour")
+NAMES = ("sph", "dem", "layers", "flume", "study_sph", "study_dem", "study_shortcuts", "study_scour")
 
 
 def main(argv=None):

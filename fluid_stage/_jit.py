@@ -65,13 +65,15 @@ def prefer_workqueue_threading_layer() -> str:
 
     Why: with the default OpenMP layer a loaded machine (more runnable threads than cores, as on
     a shared box) makes every parallel region wait for a descheduled worker; measured at 40k
-    particles, 2 threads, load ~7: 113 ms per step with omp vs 42-55 ms with workqueue.
+    particles, 2 threads, load ~7: 113 ms per step with omp vs 42-55 ms with workqueue (by
+    hand); beside one busy job 2 threads run at 0.80 of 1 thread's speed with omp and 0.95 with
+    workqueue (``python -m benchmarks layers --stage sph``).
 
     The DEM does not use it: its two parallel regions per substep are short (~0.1 ms on the
     3,351-grain bed of ``config/paper.yaml``, 2 threads, this 2-core machine), and the
     workqueue's sleeping workers make it 2.7x slower on a quiet machine, while next to one
-    other busy 1-thread job OpenMP is 1.8x slower (a 5k bed with fluid forcing:
-    ``python -m benchmarks dem_layers``, docs/validation/dem_threading_layers.json). Snakemake does not oversubscribe the cores it is given, so the sediment CLI keeps
+    other busy 1-thread job OpenMP is 1.5x slower (a 5k bed with fluid forcing, medians of 3
+    rounds: ``python -m benchmarks layers --stage dem``, docs/validation/threading_layers_dem.json). Snakemake does not oversubscribe the cores it is given, so the sediment CLI keeps
     numba's default; on a shared machine set NUMBA_THREADING_LAYER=workqueue.
 
     The layer is process-wide and fixed at the first parallel launch; workqueue forbids nested
