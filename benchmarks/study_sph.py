@@ -139,7 +139,10 @@ def run_flume_point(spec: dict, threads=1, keep=None) -> dict:
         row.update(wall_s=time.perf_counter() - wall0, cpu_s=time.process_time() - cpu0,
                    status="ok", stable=True, t_fail=math.nan, step_fail=-1, guard="",
                    diagnostic="", n_particles=s["n_particles"], steps=s["steps"],
-                   t_end=s["t_end"])
+                   t_end=s["t_end"],
+                   # without the job's numba cache load (cpu_s and wall_s include it: one
+                   # process per point), for the cheap points where it is most of the cost
+                   loop_wall_s=s["loop_wall_s"], solver_wall_s=s["solver_wall_s"])
         if periods - spinup >= 1 and spinup >= 3:
             r = analyse(out)
             row.update(err_range=abs(r["wall_range_error_converged"]),

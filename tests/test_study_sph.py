@@ -98,6 +98,7 @@ def test_a_flume_point_runs_and_is_scored():
     assert row["t_end"] == pytest.approx(4 * 1.17, rel=1e-6) and row["steps"] > 1000
     assert 0.7 < row["wall_range_ratio"] < 1.1 and 0.7 < row["node_velocity_ratio"] < 1.1
     assert row["error"] == max(row["err_range"], row["err_node_u"])
+    assert 0 < row["solver_wall_s"] <= row["loop_wall_s"] <= row["wall_s"]
 
 
 def test_a_study_defect_is_raised_not_recorded_as_an_unstable_point(monkeypatch):
