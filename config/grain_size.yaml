@@ -11,7 +11,8 @@
 #   snakemake results/analysis/xie{1,3,4}/d8mm_bed10cm/metrics.json --rerun-triggers mtime --profile profiles/default \
 #       --configfile config/paper.yaml config/kn16.yaml config/height_calibration.yaml config/grain_size.yaml \
 #       --config 'cases=[xie1,xie3,xie4]'
-#   (then results/analysis/xie4/d8mm_bed10cm_180T/metrics.json, the same command, for test 4's equilibrium)
+#   (then results/analysis/xieN/d8mm_bed10cm_180T/metrics.json for N = 1-4, the same command, for the
+#   equilibria: docs/results/xie{1,2,3,4}_180T_d8mm_bed10cm_calibrated_closure_prog25)
 # The same DEM on the exact linear field (the sediment model's own kh trend, docs/results.md § The four tests
 # with an 8 mm grain on the exact linear field), in a run directory of its own, for N = 1..4:
 #   snakemake results/analysis/xieN/d8mm_bed10cm/metrics.json results/analysis/xieN/d8mm_bed10cm_180T/metrics.json \

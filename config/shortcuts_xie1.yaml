@@ -2,7 +2,8 @@
 # versions, on the one SPH field of that config (same fluid section: the fluid rule is reused).
 # 7 T of DEM: the stored SPH window (periods 9-15) is 7 T long, so the time-series version can
 # be run without looping. Each shortcut is run with the default Shields scaling and with
-# `velocity` scaling (which scours ~6x faster: a more sensitive test of the forcing).
+# `velocity` scaling (about 3x more scour in 7 T on this field, 0.111 -> 0.323 cm: a more sensitive
+# test of the forcing).
 #   snakemake --profile profiles/default --configfile config/shortcuts_xie1.yaml
 # then: python -m benchmarks study_shortcuts --pair ... (docs/studies.md gives the command).
 # The analytic-fluid and short-spin-up shortcuts need other fluid files: run them in another

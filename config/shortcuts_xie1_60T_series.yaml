@@ -7,7 +7,8 @@
 # then compare with the paper.yaml run (docs/studies.md, § Shortcuts at 60 T):
 #   python -m benchmarks study_shortcuts --out ... --pair "looped 7-period cycle vs 60-period
 #     SPH series (60 T)=<this run's analysis dir>,docs/results/xie1_60T_paper_closure,..."
-# Cost: ~4.5x the fluid of paper.yaml (68 instead of 15 periods), a ~0.55 GB field file.
+# Cost: ~4.5x the fluid periods of paper.yaml (68 instead of 15; measured 1,798 against 439 s, 4.1x), a
+# ~0.55 GB field file.
 cases: [xie1]
 threads: {fluid: 2, bed: 2, sediment: 2}
 fluid:

@@ -30,7 +30,7 @@ flume:
     update_steps: 10        # paddle velocity updated about every 10 solver steps
   run:
     spinup_periods: 8       # frames stored after 8 T: the wall range settles only by period ~9
-                            # (xie1 dp 0.015: 0.87-0.92 of 2H in periods 4-8, 0.95-1.02 in 9-15)
+                            # (xie1 dp 0.015: 0.83-0.92 of 2H in periods 4-8, 0.95-1.02 in 9-15)
     stored_periods: 7       # periods stored (9-15) and phase-averaged into u_cycle/w_cycle
     frames_per_period: 50   # frames every T/50
   grid:                     # null = wall to 1.1 L, bed to h + 1.5 H, dx = dp, dz = dp/2

@@ -1,5 +1,6 @@
 # Martin & Moyce (1952) dam break, n^2 = 2: column a x 2a against the left wall (coarse:
-# 20 particles across a). Used by the fast tests and the default workflow.
+# 20 particles across a). Used by the fast tests, `benchmarks sph` and the README's `fluid_stage run`
+# example (the workflow's optional dam break, demo_dambreak, runs dambreak_validation.yaml).
 scene: dambreak
 name: dambreak_coarse
 geometry:
