@@ -25,8 +25,10 @@ absorbed mass flux of the return current) and, for drift_periods = 5, changes th
 the wave frequency by 1/(2 pi 5) = 3 % in phase only. With ``drift_filter="highpass"`` the
 running mean of the elevation error (same time constant) is also removed before integration,
 so a constant elevation bias at the gauge (e.g. ~1 mm of SPH surface-detection offset or
-set-down) leaves no steady paddle offset (with the leak alone it settles at
-sqrt(g/h) * bias * drift_periods T: 5 cm per mm of bias for Xie 4).
+set-down) leaves no steady paddle offset (with the leak alone and no feedback it would settle at
+sqrt(g/h) * bias * drift_periods T, 5 cm per mm of bias for Xie 4; the piston's displaced volume
+raises the mean level by xi h / X_p, which feeds back and leaves about 6 mm per mm for Xie 1 and
+10 mm per mm for Xie 4, from a linear model of the loop).
 
 The paddle velocity is held constant over a chunk of ``update_steps`` solver steps (the core's
 moving-boundary velocity is held per ``advance`` call) and chosen so that the paddle lands on
@@ -125,16 +127,20 @@ class PistonWavemaker:
     def target_displacement(self, t):
         """xi_target(t) [m] (ramped Biesel [+ Madsen])."""
         a = self.omega * t
-        return self.ramp_factor(t) * (0.5 * self.stroke * math.sin(a) + self.x2 * math.sin(2 * a))
+        r = self.ramp_factor(t)
+        # the second-order stroke goes with the amplitude squared, so with the ramp squared
+        return r * 0.5 * self.stroke * math.sin(a) + r * r * self.x2 * math.sin(2 * a)
 
     def target_elevation(self, t, distance):
         """Target incident elevation [m] at ``distance`` in front of the mean paddle face."""
         phase = self.omega * t - self.k * distance
-        eta = 0.5 * self.H * math.cos(phase)
+        # the ramp reaches the gauge after the travel time distance / c (small: d << L); the
+        # bound harmonic goes with the amplitude squared, so with the ramp squared
+        r = self.ramp_factor(t - distance * self.k / self.omega)
+        eta = r * 0.5 * self.H * math.cos(phase)
         if self.order == 2:
-            eta += stokes2_bound_elevation(self.H, self.k, self.h, phase)
-        # the ramp reaches the gauge after the travel time distance / c (small: d << L)
-        return self.ramp_factor(t - distance * self.k / self.omega) * eta
+            eta += r * r * stokes2_bound_elevation(self.H, self.k, self.h, phase)
+        return eta
 
     # ---------------------------------------------------------------- control step
     def command(self, t, dt_chunk, eta_measured=None, gauge_distance=None):

@@ -44,6 +44,24 @@ def test_madsen_second_order_amplitude(T):
     assert c2 == pytest.approx(wm.x2, rel=1e-6)
 
 
+def test_second_order_terms_ramp_with_the_square_of_the_ramp():
+    """Second-order terms scale with the amplitude squared: while the first-order stroke and
+    wave are ramped by r(t), the Madsen stroke X2 and the bound harmonic go with r(t)^2."""
+    T = 1.86
+    wm = PistonWavemaker(H=HS[T], T=T, h=0.30, order=2, ramp_periods=2)
+    t = np.linspace(0.1 * T, 1.9 * T, 37)                 # inside the ramp
+    r = np.array([wm.ramp_factor(x) for x in t])
+    a = 2 * math.pi * t / T
+    expected = r * 0.5 * wm.stroke * np.sin(a) + r ** 2 * wm.x2 * np.sin(2 * a)
+    assert np.allclose(paddle_signal(wm, t), expected, rtol=0, atol=1e-12)
+    first = PistonWavemaker(H=HS[T], T=T, h=0.30, order=1, ramp_periods=2)
+    for x in t:
+        eta1 = first.target_elevation(x, 0.0)
+        r0 = wm.ramp_factor(x)
+        bound = stokes2_bound_elevation(HS[T], wm.k, 0.30, wm.omega * x)
+        assert wm.target_elevation(x, 0.0) == pytest.approx(eta1 + r0 ** 2 * bound, abs=1e-12)
+
+
 def test_stokes2_bound_harmonic_ratio_reference():
     # REFERENCE §1: a2/a1 = 0.105 (Xie 1) and 0.225 (Xie 4) for the incident wave
     for T, ratio in ((1.17, 0.105), (1.86, 0.225)):
