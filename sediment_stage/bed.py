@@ -1,10 +1,12 @@
 """Bed preparation (issue 3 item 3): grains settled under gravity over a fixed rough bottom.
 
-* A rough bottom: one row of fixed grains spaced 1.05 D with a random vertical jitter of ±D/4
-  (gaps < D, so no free grain falls through), resting on the flume bottom wall.
-* Free grains start on a loose lattice (spacing 1.1 D, random jitter 0.05 D, seeded) filling the
-  x-extent [x0, x1] from the wall, in rows until the target thickness (at ~0.82 packing) is
-  reached, and settle under gravity (in still water by default: buoyancy, drag, added mass) between
+* A rough bottom: one row of fixed grains spaced 1.05 D (periodic: the period split into whole
+  spacings of at least 1.05 D, so the row closes across the seam) with a random vertical jitter
+  of ±D/8 (gaps < D, so no free grain falls through), resting on the flume bottom wall.
+* Free grains start on a loose lattice (spacing 1.1 D, random jitter 0.05 D, seeded) over the
+  x-extent [x0, x1], in rows until the target thickness (at ~0.82 packing) is reached; the last,
+  partial row takes evenly spaced sites across the whole width (filled from the wall it left a
+  step of about one grain in the settled surface where it ended), and settle under gravity (in still water by default: buoyancy, drag, added mass) between
   the breakwater face and the far end (wall or periodic) until the kinetic energy per grain is
   below ``bed.ke_threshold``.
 * The bed is then shifted so that the mean local surface (top of the highest supported grain per
@@ -32,9 +34,16 @@ def initial_packing(cfg):
     rng = np.random.default_rng(b["seed"])
     x0, x1 = b["x0"], b["x1"]
     # fixed rough bottom, centre row at z = 0 (shifted later)
-    sp = 1.05 * d
-    nfix = max(1, int((x1 - x0 - d) / sp) + 1)
-    xf = x0 + r + sp * np.arange(nfix) + 0.5 * ((x1 - x0 - d) - sp * (nfix - 1))
+    if b["far_end"] == "periodic":
+        # the row closes on itself across the seam: a whole number of spacings >= 1.05 D over
+        # the period (centred spacing with end slack left a seam gap of up to 1.05 D there)
+        nfix = max(1, int((x1 - x0) / (1.05 * d)))
+        sp = (x1 - x0) / nfix
+        xf = x0 + 0.5 * sp + sp * np.arange(nfix)
+    else:
+        sp = 1.05 * d
+        nfix = max(1, int((x1 - x0 - d) / sp) + 1)
+        xf = x0 + r + sp * np.arange(nfix) + 0.5 * ((x1 - x0 - d) - sp * (nfix - 1))
     zf = rng.uniform(-0.25 * r, 0.25 * r, nfix)
     z_bottom = float(zf.min() - r)
     # free grains on a loose lattice
@@ -46,14 +55,13 @@ def initial_packing(cfg):
     row = 0
     while len(xs) < n_target:
         off = 0.5 * lat if row % 2 else 0.0
-        for c in range(ncol):
-            xc = x0 + r + 0.02 * d + off + c * lat
-            if xc > x1 - r - 0.02 * d:
-                continue
-            xs.append(xc)
-            zs.append(float(zf.max()) + 1.2 * d + row * lat)
-            if len(xs) >= n_target:
-                break
+        sites = [x0 + r + 0.02 * d + off + c * lat for c in range(ncol)]
+        sites = [xc for xc in sites if xc <= x1 - r - 0.02 * d]
+        need = n_target - len(xs)
+        if need < len(sites):        # the last row: its grains spread over the whole width
+            sites = [sites[i] for i in np.round(np.linspace(0, len(sites) - 1, need)).astype(int)]
+        xs.extend(sites)
+        zs.extend([float(zf.max()) + 1.2 * d + row * lat] * len(sites))
         row += 1
     xs = np.array(xs) + rng.uniform(-0.05, 0.05, len(xs)) * d
     zs = np.array(zs) + rng.uniform(-0.05, 0.05, len(zs)) * d
@@ -111,11 +119,15 @@ def settle(cfg, threads=1, progress_interval=5.0):
     if not inner.any():
         inner[:] = True
     surface = float(np.mean(s.zs[inner]))
-    top_fixed = float(np.max(s.z[s.free == 0]) + d / 2) if np.any(s.free == 0) else z_bottom
+    # the free layer lies between the MEAN top of the fixed row (free grains nest between the
+    # fixed ones, below the highest of them) and the mean surface
+    top_fixed = float(np.mean(s.z[s.free == 0]) + d / 2) if np.any(s.free == 0) else z_bottom
     free = s.free != 0
     area = np.sum(math.pi * s.radius[free] ** 2)
-    packing = float(area / ((b["x1"] - b["x0"]) * max(surface - top_fixed, d)))
+    free_thickness = max(surface - top_fixed, d)
+    packing = float(area / ((b["x1"] - b["x0"]) * free_thickness))
     info = dict(bed_surface_z_before_shift=surface, packing_fraction=packing,
+                free_thickness=surface - top_fixed,
                 kinetic_energy_per_grain=ke, n_free=nfree, n_fixed=int(s.n - nfree),
                 settle_time=s.time, z_bottom=z_bottom - surface, steps=s.step,
                 wall_seconds=time.time() - t_wall0)

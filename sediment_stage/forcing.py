@@ -70,19 +70,35 @@ class FluidSource:
         if key not in self._cache:
             if len(self._cache) > 4:
                 self._cache.pop(next(iter(self._cache)))
-            if self.mode == "cycle":
-                u = self.ds["u_cycle"][key]
-                w = self.ds["w_cycle"][key]
-            else:
-                u = self.ds["u"][key]
-                w = self.ds["w"][key]
-            self._cache[key] = (np.ascontiguousarray(np.ma.filled(u, 0.0), dtype=np.float64),
-                                np.ascontiguousarray(np.ma.filled(w, 0.0), dtype=np.float64))
+            names = ("u_cycle", "w_cycle") if self.mode == "cycle" else ("u", "w")
+            self._cache[key] = tuple(self._read(name, key) for name in names)
         return self._cache[key]
 
+    def _read(self, name, key):
+        """One frame of a velocity variable; a masked (fill: never written) or non-finite value
+        is an error naming the file, variable, frame and its time, not still water or a NaN
+        handed to the grains (both writers write 0 in dry cells explicitly)."""
+        a = self.ds[name][key]
+        bad = np.ma.getmaskarray(a) | ~np.isfinite(np.ma.getdata(a))
+        if bad.any():
+            where = (f"phase {self.phase[key]:.4g}" if self.mode == "cycle"
+                     else f"t = {self.times[key]:.6g} s")
+            iz, ix = np.unravel_index(int(np.argmax(bad)), bad.shape)
+            raise ConfigError(
+                f"fluid field file {self.path}: {name}[{key}] ({where}) has {int(bad.sum())} "
+                f"fill or non-finite values (first at z index {iz}, x index {ix}); allowed: "
+                f"finite values everywhere (0 in dry cells)")
+        return np.ascontiguousarray(np.ma.getdata(a), dtype=np.float64)
+
     def bracket(self, t):
-        """(u0, w0, u1, w1, t_a, t_b, grid) with t_a <= t < t_b."""
+        """(u0, w0, u1, w1, t_a, t_b, grid) with t_a <= t < t_b (t_b = t at a series' last
+        frame). A time outside a series' record is an error, not its end frames held."""
         if self.mode == "series":
+            if t < self.times[0] - 1e-9 or t > self.times[-1] + 1e-9:
+                raise ConfigError(
+                    f"fluid field file {self.path}: t = {t:.6g} s is outside its time series "
+                    f"[{self.times[0]}, {self.times[-1]}] s; allowed: a time inside it, or "
+                    f"fluid.source = cycle")
             k = int(np.searchsorted(self.times, t, side="right") - 1)
             k = min(max(k, 0), self.times.size - 2)
             t_a, t_b = self.times[k], self.times[k + 1]

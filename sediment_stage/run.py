@@ -56,8 +56,8 @@ def prepare_bed(cfg, out, threads=1):
     g, b = cfg["grain"], cfg["bed"]
     attrs = dict(grain_diameter=g["diameter"], grain_density=g["density"], grain_shape=g["shape"],
                  bed_x0=b["x0"], bed_x1=b["x1"], bed_thickness=b["thickness"],
-                 bed_surface_z=0.0, packing_fraction=info["packing_fraction"], seed=b["seed"],
-                 n_free=info["n_free"], n_fixed=info["n_fixed"],
+                 bed_surface_z=0.0, packing_fraction=info["packing_fraction"],
+                 free_thickness=info["free_thickness"], seed=b["seed"], n_free=info["n_free"], n_fixed=info["n_fixed"],
                  kinetic_energy_per_grain=info["kinetic_energy_per_grain"],
                  z_bottom=info["z_bottom"], far_end=b["far_end"],
                  settle_time=info["settle_time"])
