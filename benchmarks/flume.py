@@ -99,11 +99,9 @@ def warm_up_recorder(sim, plan):
     timed run: the free-surface scan of the gauges (down from the top) and of the AWAS gauge
     (up from the bed), the probes' and the field grid's ``interpolate_grid``, the health
     summary of the progress line."""
-    from fluid_stage.field_output import Gauges, Probes
-    z_scan_top = min(plan.h + 2.5 * plan.H, plan.domain[3])      # as run_flume
-    Gauges(plan.gauge_x, plan.h, 0.0, z_scan_top).measure(sim)
-    Gauges([plan.awas_gauge_x], plan.h, 0.0, z_scan_top, from_bottom=True).measure(sim)
-    Probes(plan.probe_x, plan.probe_z).measure(sim)
+    from fluid_stage.flume import recorder_instruments
+    for instrument in recorder_instruments(plan):        # the ones run_flume records with
+        instrument.measure(sim)
     sim.interpolate_grid(plan.grid_x, plan.grid_z)
     sim.health_summary()
 

@@ -552,23 +552,29 @@ def _sigterm(signum, frame):           # turn SIGTERM into an exception: the wri
     raise _Terminate(f"terminated by signal {signum}")
 
 
+def recorder_instruments(plan: FlumePlan):
+    """(gauges, AWAS gauge, probes) of a flume run: the free-surface gauges scan down from
+    h + 2.5 H; the AWAS gauge scans up from the bed (the connected water column: a splash or a
+    sheet on the paddle face above it is not the surface the absorption must see)."""
+    from fluid_stage.field_output import Gauges, Probes
+    z_scan_top = min(plan.h + 2.5 * plan.H, plan.domain[3])
+    return (Gauges(plan.gauge_x, plan.h, 0.0, z_scan_top),
+            Gauges([plan.awas_gauge_x], plan.h, 0.0, z_scan_top, from_bottom=True),
+            Probes(plan.probe_x, plan.probe_z))
+
+
 def run_flume(plan: FlumePlan, out, threads=None, max_wall_s=None) -> dict:
     """Run the flume of ``plan`` and write the field file ``out`` (atomic). Returns a summary
     with timings (wall per simulated second, Python share of the time loop's wall) and counts."""
-    from fluid_stage.field_output import FieldRecorder, Gauges, Probes
+    from fluid_stage.field_output import FieldRecorder
     wall0 = _time.perf_counter()
     sim, info = build_flume(plan, threads)
     wm = make_wavemaker(plan)
     opt = sim.options
     config = {"case_name": plan.case_name, "case": plan.case, "flume": plan.section}
     attrs = file_attributes(plan, opt, wm, info, config)
-    z_scan_top = min(plan.h + 2.5 * plan.H, plan.domain[3])
-    gauges = Gauges(plan.gauge_x, plan.h, 0.0, z_scan_top)
-    # the AWAS gauge scans up from the bed (the connected water column: a splash or a sheet
-    # on the paddle face above it is not the surface the absorption must see)
-    awas_gauge = Gauges([plan.awas_gauge_x], plan.h, 0.0, z_scan_top, from_bottom=True)
+    gauges, awas_gauge, probes = recorder_instruments(plan)
     follow = plan.section["wavemaker"]["awas_gauge"] == "follow"
-    probes = Probes(plan.probe_x, plan.probe_z)
     # chunks: a whole number per frame, each about update_steps steps of the acoustic dt
     dt_est = opt.cfl * opt.smoothing_length / opt.sound_speed
     n_chunk = max(1, int(math.ceil(plan.dt_frame / (plan.section["wavemaker"]["update_steps"]
