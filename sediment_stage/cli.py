@@ -61,6 +61,8 @@ def main(argv=None):
                              "flume's representative grain)")
     vd.add_argument("--out", default="results/validation/dispersion_rouse.json")
     vd.add_argument("--duration", type=float, default=90.0, help="simulated seconds per run")
+    vd.add_argument("--processes", type=int, default=None,
+                    help="clouds run at once, one process each (default: the machine's cores)")
     a = p.parse_args(argv)
     logging.basicConfig(level=logging.INFO, stream=sys.stderr,
                         format="%(asctime)s %(name)s %(levelname)s %(message)s")
@@ -80,7 +82,7 @@ def main(argv=None):
                 "auto" if a.resume_auto else a.resume, extend_from=a.extend_from)
         elif a.cmd == "validate-dispersion":
             from .validation_dispersion import main as dmain
-            dmain(a.out, a.duration)
+            dmain(a.out, a.duration, processes=a.processes)
         else:
             from .validation import main as vmain
             vmain(a.out, a.threads, a.quick, tuple(a.sample_height), a.solid_fraction_max)

@@ -104,6 +104,35 @@ def rouse_cloud(work, u_star, nu, gravity, duration, n=400, width=2.0, seed=1, d
     return np.concatenate(heights), P, info
 
 
+def _cloud_job(args):
+    work, kwargs = args
+    return rouse_cloud(work, **kwargs)
+
+
+def rouse_clouds(work, jobs, processes=None):
+    """:func:`rouse_cloud` for each keyword dict of ``jobs`` (u_star, nu, gravity, duration and the
+    optional ones), in its own subdirectory of ``work``, up to ``processes`` at once (default: the
+    machine's cores). One cloud is one serial DEM system (400 grains: the parallel kernel's
+    per-step overhead makes two threads slower than one), so independent clouds in separate
+    processes are what uses the cores. Processes are spawned, not forked (no numba threading layer
+    inherited). Returns the results in the order of ``jobs``."""
+    import os
+    from concurrent.futures import ProcessPoolExecutor
+    from multiprocessing import get_context
+    if processes is not None and int(processes) < 1:
+        raise config.ConfigError(f"processes = {processes}: allowed: a whole number >= 1")
+    work = Path(work)
+    args = []
+    for i, kw in enumerate(jobs):
+        (work / f"cloud{i}").mkdir(parents=True, exist_ok=True)
+        args.append((work / f"cloud{i}", dict(kw)))
+    n = max(1, min(len(args), processes or os.cpu_count() or 1))
+    if n == 1:
+        return [_cloud_job(a) for a in args]
+    with ProcessPoolExecutor(max_workers=n, mp_context=get_context("spawn")) as pool:
+        return list(pool.map(_cloud_job, args))
+
+
 def profile(heights, diameter=D):
     """(bin centres [m], concentration per unit height [1/m, summed over snapshots], counts)."""
     edges = diameter * np.asarray(BIN_EDGES_D, float)
@@ -124,7 +153,7 @@ def profile_exponent(heights, diameter=D):
     return log_slope(zc, c)
 
 
-def main(out, duration=90.0, seeds=(1, 2)):
+def main(out, duration=90.0, seeds=(1, 2), processes=None):
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
     work = out.parent / (out.stem + "_work")
@@ -136,21 +165,23 @@ def main(out, duration=90.0, seeds=(1, 2)):
                "tracer_uniform_flow": (1e-3, 9.81, 0.15)}
     rows, curves = [], {}
     t0 = time.time()
-    for name, (nu, g, U) in regimes.items():
-        for seed in seeds:
-            h, P, info = rouse_cloud(work, u_star, nu, g, duration, seed=seed, uniform_U=U)
-            e = profile_exponent(h)
-            zc, c, _ = profile(h)
-            if U is None:              # the Rouse profile
-                ref_e = P
-                ref_c = c[0] * (zc / zc[0]) ** (-P)
-            else:                      # the walk's own zero-flux profile in a uniform flow
-                ref_c = c[0] * uniform_flow_profile(zc, U, info["w_s"])
-                ref_e = log_slope(zc, ref_c)
-            curves[(name, seed)] = (zc, c, ref_c, ref_e)
-            rows.append(dict(regime=name, seed=seed, nu=nu, gravity=g, u_star=u_star,
-                             uniform_U=U, exponent=e, expected_exponent=ref_e,
-                             exponent_over_expected=e / ref_e, **info))
+    keys = [(name, seed) for name in regimes for seed in seeds]
+    jobs = [dict(u_star=u_star, nu=regimes[name][0], gravity=regimes[name][1], duration=duration,
+                 seed=seed, uniform_U=regimes[name][2]) for name, seed in keys]
+    for (name, seed), (h, P, info) in zip(keys, rouse_clouds(work, jobs, processes)):
+        nu, g, U = regimes[name]
+        e = profile_exponent(h)
+        zc, c, _ = profile(h)
+        if U is None:              # the Rouse profile
+            ref_e = P
+            ref_c = c[0] * (zc / zc[0]) ** (-P)
+        else:                      # the walk's own zero-flux profile in a uniform flow
+            ref_c = c[0] * uniform_flow_profile(zc, U, info["w_s"])
+            ref_e = log_slope(zc, ref_c)
+        curves[(name, seed)] = (zc, c, ref_c, ref_e)
+        rows.append(dict(regime=name, seed=seed, nu=nu, gravity=g, u_star=u_star,
+                         uniform_U=U, exponent=e, expected_exponent=ref_e,
+                         exponent_over_expected=e / ref_e, **info))
     res = dict(description=__doc__.strip().splitlines()[0], duration=duration,
                averaged_after=duration / 4, grains=400, bins_D=list(BIN_EDGES_D), rows=rows,
                wall_seconds=time.time() - t0)

@@ -13,7 +13,8 @@ from sediment_stage.forcing import FluidSource
 from sediment_stage.kernels import KAPPA, dispersion_update, hashed_normal
 from sediment_stage.synthetic import uniform_field
 from sediment_stage.validation_dispersion import (log_slope, profile, profile_exponent,
-                                                  rouse_cloud, uniform_flow_profile)
+                                                  rouse_cloud, rouse_clouds,
+                                                  uniform_flow_profile)
 
 D = 0.004
 
@@ -91,7 +92,18 @@ def test_drift_is_the_height_derivative_of_sigma_w_on_both_sides_of_the_clamp(pr
     assert _drift(U0, 0.0, 0.5 * z_min, z_min, z0, c_sigma)[0] == 0.0
 
 
-def test_settling_tracers_keep_the_rouse_profile(tmp_path):
+@pytest.fixture(scope="module")
+def clouds(tmp_path_factory):
+    """The four 40 s clouds of the two profile tests below (400 grains each: the tracer log layer
+    and the uniform flow, noise seeds 1 and 2), run side by side, one process per core
+    (validation_dispersion.rouse_clouds): (regime, seed) -> (heights, P, info)."""
+    keys = [("log", 1), ("log", 2), ("uniform", 1), ("uniform", 2)]
+    jobs = [dict(u_star=0.0197, nu=1e-3, gravity=9.81, duration=40.0, seed=seed,
+                 uniform_U=(0.15 if kind == "uniform" else None)) for kind, seed in keys]
+    return dict(zip(keys, rouse_clouds(tmp_path_factory.mktemp("clouds"), jobs)))
+
+
+def test_settling_tracers_keep_the_rouse_profile(clouds):
     """Rouse (1937): in a log layer, eddy diffusivity K = κ u* z, grains settling at w_s have the
     steady profile c ∝ z^(−P), P = w_s/(κ u*). The random walk's diffusivity is σ_w² T_L = κ u* z
     by construction; here it is checked end to end through the engine (drag, settling, the wall;
@@ -103,26 +115,43 @@ def test_settling_tracers_keep_the_rouse_profile(tmp_path):
     settles 0.9 D in one T_L at 5 D. Tolerance on the mean of two seeds ±15 %."""
     e = []
     for seed in (1, 2):
-        heights, P, info = rouse_cloud(tmp_path, 0.0197, 1e-3, 9.81, 40.0, seed=seed)
+        heights, P, info = clouds[("log", seed)]
         assert P == pytest.approx(1.78, abs=0.01) and info["stokes_at_5D"] < 0.02
         e.append(profile_exponent(heights))
     assert np.mean(e) == pytest.approx(P, rel=0.15), e
 
 
-def test_tracers_in_a_uniform_flow_follow_the_well_mixed_profile(tmp_path):
+def test_tracers_in_a_uniform_flow_follow_the_well_mixed_profile(clouds):
     """Where the flow has no log layer (a uniform U, as the SPH flume's near the bed), σ_w = c_σ u*
     falls with height, and only Thomson's well-mixed drift (kernels.dispersion_update) keeps
     settling tracers on the zero-flux profile of the walk's own diffusivity K = κ u*(z) z:
     c ∝ exp(−∫ w_s/K dz) (validation_dispersion.uniform_flow_profile). U = 0.15 m/s
     (u* 0.019 m/s at 2 D, 0.011 at 20 D). Measured (40 s): the fitted exponent between 2 and
-    20 D is −0.5 % of the profile's (2.49) on seed 1 (+1.7, +11.5 % on seeds 2 and 3; without
-    the drift −5.9 %, measured before the clamp's drift was made exact). Tolerance ±15 %."""
-    heights, _, info = rouse_cloud(tmp_path, 0.0197, 1e-3, 9.81, 40.0, uniform_U=0.15, seed=1)
-    zc, c, cnt = profile(heights)
-    assert np.all(cnt > 50), cnt
-    ref = uniform_flow_profile(zc, 0.15, info["w_s"])
-    assert log_slope(zc, ref) == pytest.approx(2.49, abs=0.01)
-    assert log_slope(zc, c) == pytest.approx(log_slope(zc, ref), rel=0.15)
+    20 D is −0.5 % of the profile's (2.49) on seed 1 and +1.7 % on seed 2 (+11.5 % on seed 3;
+    without the drift −5.9 % on seed 1, measured before the clamp's drift was made exact).
+    Tolerance on the mean of seeds 1 and 2 ±15 %."""
+    slopes = []
+    for seed in (1, 2):
+        heights, _, info = clouds[("uniform", seed)]
+        zc, c, cnt = profile(heights)
+        assert np.all(cnt > 50), (seed, cnt)
+        ref = uniform_flow_profile(zc, 0.15, info["w_s"])
+        assert log_slope(zc, ref) == pytest.approx(2.49, abs=0.01)
+        slopes.append(log_slope(zc, c))
+    assert np.mean(slopes) == pytest.approx(log_slope(zc, ref), rel=0.15), slopes
+
+
+def test_clouds_side_by_side_equal_one_at_a_time(tmp_path):
+    """rouse_clouds in worker processes returns what rouse_cloud gives in this one, in the order
+    of the jobs (each cloud in its own directory), and refuses a non-positive process count."""
+    jobs = [dict(u_star=0.0197, nu=1e-3, gravity=9.81, duration=0.3, seed=s, n=40) for s in (1, 2)]
+    side = rouse_clouds(tmp_path / "side", jobs, processes=2)
+    alone = [rouse_cloud(tmp_path / f"alone{i}", **kw) for i, kw in enumerate(jobs)]
+    for (h1, p1, _), (h2, p2, _) in zip(side, alone):
+        assert p1 == p2 and np.array_equal(h1, h2)
+    assert not np.array_equal(side[0][0], side[1][0])   # the seeds differ
+    with pytest.raises(ConfigError, match="processes = 0"):
+        rouse_clouds(tmp_path / "bad", jobs, processes=0)
 
 
 def test_dispersion_off_is_the_stored_field_and_bad_model_is_refused(tmp_path):
