@@ -120,7 +120,8 @@ def rouse_clouds(work, jobs, processes=None):
     from concurrent.futures import ProcessPoolExecutor
     from multiprocessing import get_context
     if processes is not None and int(processes) < 1:
-        raise config.ConfigError(f"processes = {processes}: allowed: a whole number >= 1")
+        raise config.ConfigError(f"processes (--processes) = {processes} is not allowed: "
+                                 "allowed: a whole number >= 1")
     work = Path(work)
     args = []
     for i, kw in enumerate(jobs):

@@ -150,7 +150,7 @@ def test_clouds_side_by_side_equal_one_at_a_time(tmp_path):
     for (h1, p1, _), (h2, p2, _) in zip(side, alone):
         assert p1 == p2 and np.array_equal(h1, h2)
     assert not np.array_equal(side[0][0], side[1][0])   # the seeds differ
-    with pytest.raises(ConfigError, match="processes = 0"):
+    with pytest.raises(ConfigError, match=r"processes \(--processes\) = 0"):
         rouse_clouds(tmp_path / "bad", jobs, processes=0)
 
 
