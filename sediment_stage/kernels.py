@@ -917,7 +917,7 @@ def compute_surface(x, z, radius, free, nbr, nnbr, dom, zs, col_x0, col_dx, phi,
     """Local bed surface per column of width col_dx: top of the highest supported grain.
 
     A grain is supported if it nearly touches (gap < 5 % of its radius) at least two partners
-    (grains or walls) or is fixed. Suspended and saltating grains do not raise the surface; their
+    (grains, the floor, the breakwater face or a far-end wall) or is fixed. Suspended and saltating grains do not raise the surface; their
     area goes (cloud-in-cell) onto the grid ``phi`` of cells 2 col_dx: the solid fraction of
     grains in motion, used by the optional solid-fraction hindrance.
     """
@@ -937,7 +937,9 @@ def compute_surface(x, z, radius, free, nbr, nnbr, dom, zs, col_x0, col_dx, phi,
         if free[i] == 0:
             support[i] += 2
         else:
-            if periodic == 0 and x[i] - ri < dom[0] + 0.05 * ri:
+            if periodic == 0 and x[i] - ri < dom[0] + 0.05 * ri:      # breakwater face
+                support[i] += 1
+            if periodic == 0 and x[i] + ri > dom[1] - 0.05 * ri:      # far-end wall
                 support[i] += 1
             if z[i] - ri < dom[2] + 0.05 * ri:
                 support[i] += 1

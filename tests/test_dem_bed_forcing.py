@@ -119,3 +119,29 @@ def test_a_time_outside_the_series_is_an_error_not_its_end_frames_held(tmp_path)
         with pytest.raises(ConfigError, match=r"outside its time series \[0\.0, 2\.0\] s"):
             src.bracket(t)
     src.close()
+
+
+def test_the_far_end_wall_supports_a_grain_as_the_breakwater_face_does():
+    """The bed surface (kernels.compute_surface) counts a grain as supported when it nearly
+    touches two partners; walls are partners. A grain leaning on one floor grain and a wall is
+    on the surface, not moving, at either end of a walled bed: the support rule is mirror
+    symmetric (the far-end wall was not counted before, so such a grain there was 'moving' and
+    its top missing from the surface)."""
+    from sediment_stage.engine import DemSystem, Domain
+    cfg = config.validate({"grain": {"diameter": D}, "bed": {"x0": 0.0, "x1": 0.04}})
+    r = 0.5 * D
+    # floor grain a little off the wall; the upper grain touches it and the wall (the 5 % gap)
+    xa = r + 0.3 * r
+    xb = r + 0.01 * r
+    zb = r + math.sqrt((2 * r) ** 2 - (xa - xb) ** 2)
+    out = {}
+    for end, sign, x_edge in (("face", +1, 0.0), ("far", -1, 0.04)):
+        x = np.array([x_edge + sign * xa, x_edge + sign * xb])
+        z = np.array([r, zb])
+        s = DemSystem(x, z, D, np.zeros(2, np.int8), 2650.0, config.contact_parameters(cfg),
+                      Domain(0.0, 0.04, 0.0, periodic=False, skin=0.4 * D), 1e-5)
+        col = int((x[1] - s.col_x0) / s.col_dx)
+        out[end] = (s.moving.tolist(), s.zs[col])
+        assert s.moving.tolist() == [0, 0], (end, s.moving)
+        assert s.zs[col] == pytest.approx(zb + r, rel=1e-12), end
+    assert out["face"] == out["far"]
