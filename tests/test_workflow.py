@@ -79,8 +79,8 @@ def _write_cfg(workdir, cfg, name="test.yaml"):
     return name
 
 
-def _dry_run_one(workdir, name):
-    """Dry run of config/<name> in its own copy of the workflow."""
+def _prepare_dry_run(workdir, name):
+    """A copy of the workflow for config/<name>'s dry run."""
     _copy_workflow(workdir)
     cfg = yaml.safe_load((ROOT / "config" / name).read_text()) or {}
     if (cfg.get("fluid") or {}).get("source") == "file":
@@ -95,19 +95,27 @@ def _dry_run_one(workdir, name):
             synthetic.write_fluid_file(dst, c, np.arange(0.0, 1.0, 0.05), np.arange(0.0, 0.36, 0.05),
                                        np.arange(0, 11) * c["T"] / 10, converged=(0.0, c["T"]),
                                        cycle_phases=10)
-    return _snakemake(workdir, "-n", "--configfile", f"config/{name}")
 
 
 @pytest.fixture(scope="module")
 def dry_runs(tmp_path_factory):
-    """Every config's dry run, each in its own workflow copy, as many at once as the machine has
-    cores (each is one single-threaded snakemake process: about 2.5 s, mostly start-up and DAG);
-    name -> (workdir, CompletedProcess)."""
+    """Every config's dry run, each in its own workflow copy: the copies (and the stand-in field
+    files, netCDF4 being unsafe across threads) made one after the other here, then the snakemake
+    processes run as many at once as the machine has cores (each one single-threaded, about 2.5 s,
+    mostly start-up and DAG); name -> (workdir, CompletedProcess, or the exception preparing it)."""
     from concurrent.futures import ThreadPoolExecutor
-    dirs = {n: tmp_path_factory.mktemp("dry_" + n.replace(".", "_")) for n in WORKFLOW_CONFIGS}
+    dirs, ready = {}, {}
+    for n in WORKFLOW_CONFIGS:
+        dirs[n] = tmp_path_factory.mktemp("dry_" + n.replace(".", "_"))
+        try:
+            _prepare_dry_run(dirs[n], n)
+            ready[n] = None
+        except Exception as e:                  # raised by that config's test, not here
+            ready[n] = e
     with ThreadPoolExecutor(max_workers=max(1, os.cpu_count() or 1)) as pool:
-        futures = {n: pool.submit(_dry_run_one, d, n) for n, d in dirs.items()}
-        return {n: (dirs[n], f.result()) for n, f in futures.items()}
+        futures = {n: pool.submit(_snakemake, dirs[n], "-n", "--configfile", f"config/{n}")
+                   for n in WORKFLOW_CONFIGS if ready[n] is None}
+        return {n: (dirs[n], ready[n] or futures[n].result()) for n in WORKFLOW_CONFIGS}
 
 
 @pytest.mark.parametrize("name", WORKFLOW_CONFIGS)
@@ -115,6 +123,8 @@ def test_dry_run_of_every_config(dry_runs, name):
     if not (ROOT / "config" / name).exists():
         pytest.fail(f"config/{name} is missing")
     workdir, r = dry_runs[name]
+    if isinstance(r, BaseException):
+        raise r
     assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
     counts = _job_counts(r.stdout + r.stderr)
     assert counts.get("sediment", 0) >= 1 and counts.get("analysis_case", 0) >= 1
