@@ -917,9 +917,10 @@ def compute_surface(x, z, radius, free, nbr, nnbr, dom, zs, col_x0, col_dx, phi,
     """Local bed surface per column of width col_dx: top of the highest supported grain.
 
     A grain is supported if it nearly touches (gap < 5 % of its radius) at least two partners
-    (grains, the floor, the breakwater face or a far-end wall) or is fixed. Suspended and saltating grains do not raise the surface; their
-    area goes (cloud-in-cell) onto the grid ``phi`` of cells 2 col_dx: the solid fraction of
-    grains in motion, used by the optional solid-fraction hindrance.
+    (grains, the floor, the breakwater face or a far-end wall) or is fixed. Suspended and
+    saltating grains do not raise the surface; their area goes (cloud-in-cell) onto the grid
+    ``phi`` of cells 2 col_dx: the solid fraction of grains in motion, used by the optional
+    solid-fraction hindrance.
     """
     nc = zs.size
     periodic = int(dom[3])

@@ -22,7 +22,10 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import time
+from concurrent.futures import ProcessPoolExecutor
+from multiprocessing import get_context
 from pathlib import Path
 
 import numpy as np
@@ -116,9 +119,6 @@ def rouse_clouds(work, jobs, processes=None):
     per-step overhead makes two threads slower than one), so independent clouds in separate
     processes are what uses the cores. Processes are spawned, not forked (no numba threading layer
     inherited). Returns the results in the order of ``jobs``."""
-    import os
-    from concurrent.futures import ProcessPoolExecutor
-    from multiprocessing import get_context
     if processes is not None and int(processes) < 1:
         raise config.ConfigError(f"processes (--processes) = {processes} is not allowed: "
                                  "allowed: a whole number >= 1")
