@@ -17,6 +17,14 @@ record) and of Zs,m per record length, the form of Xie's S/H = 0.4 / sinh(kh)^1.
 the standard error and 95 % interval of p, so that "the model's slope in kh" is a number with its
 uncertainty rather than a reading of Fig. 9.
 
+Bed realisations (:func:`setup_of`, :func:`ensembles`, written next to the table as
+``<table>.ensembles.csv``): runs that differ only in the random bed (``bed.seed``; the same case, record
+length and fluid, closure, sediment and bed settings, read from the provenance each metrics.json
+carries) are realisations of one setup. Each setup gets one row: the number of beds, the mean Zs,m,
+its sample standard deviation and range, and the mean's error against Xie's measured depth with the
+issue-5 verdict (±15 %) for the mean and for every bed. The trend fit uses a setup's mean where its
+case has several beds at one record length. The same bed twice is a duplicate, refused for the trend.
+
 Cross-case figures (``--fig-dir``): Fig. 8 (profiles), 9 (Zs,m/H vs h/L with Xie), 10 (Zs/H vs
 t/T), 15 (streaming and bed within L/2), 16 (orbital velocity and suspended ratio at L/8), read from
 the CSV files next to each metrics.json.
@@ -24,6 +32,7 @@ the CSV files next to each metrics.json.
 from __future__ import annotations
 
 import csv
+import hashlib
 import json
 import math
 import os
@@ -32,7 +41,7 @@ from pathlib import Path
 import numpy as np
 
 from . import bed, figures, wave_theory
-from .io import AnalysisInputError
+from .io import AnalysisInputError, write_rows_csv
 
 COLUMNS = ["run", "case", "T", "H", "h", "L", "kh", "h_over_L", "Zs_m", "Zs_m_over_H", "measured_Zs_m",
            "error_vs_measured", "xie_formula_Zs_m", "error_vs_xie_formula", "deepest_scour_x_over_L",
@@ -43,7 +52,13 @@ COLUMNS = ["run", "case", "T", "H", "h", "L", "kh", "h_over_L", "Zs_m", "Zs_m_ov
            "duration_periods", "free_thickness", "floor_clearance_final_diameters",
            "flank_steepest_wall", "flank_steepest_sea",
            "node_excursion", "S_eq_over_A", "measured_Zs_m_over_A",
-           "checks_passed", "checks_failed"]
+           "bed_seed", "setup", "sediment_git_commit", "checks_passed", "checks_failed"]
+
+ENSEMBLE_COLUMNS = ["setup", "case", "duration_periods", "n_beds", "bed_seeds", "runs", "git_commits",
+                    "Zs_m_mean", "Zs_m_std", "Zs_m_min", "Zs_m_max", "Zs_m_over_H_mean",
+                    "measured_Zs_m", "error_of_mean_vs_measured", "error_min_vs_measured",
+                    "error_max_vs_measured", "mean_within_15pct", "every_bed_within_15pct"]
+GOAL_TOLERANCE = 0.15     # issue 5, goal 7: Zs,m within ±15 % of Xie's measured depth
 
 
 # the wave fields every row reads (row_of); `analysis case` writes them all
@@ -82,6 +97,45 @@ def load_metrics(paths):
     return out
 
 
+def _config_of(prov):
+    """The settings JSON a stage's provenance records ({} when it has none)."""
+    try:
+        return json.loads((prov or {}).get("config_json") or "{}")
+    except (TypeError, ValueError):
+        return {}
+
+
+def setup_of(m):
+    """(setup id, bed seed) of one run from the provenance in its metrics.json.
+
+    The setup is everything that makes the run but its random bed: the case, the record length in
+    whole periods, the fluid file's settings and those of every post-processing step it went
+    through (the streaming closure), the sediment settings, and the bed's settings less
+    ``bed.seed``. Two runs with one setup and two seeds are two realisations of one experiment;
+    code versions are not part of it (:func:`ensembles` lists them). Without a bed provenance
+    (a metrics.json of a run with no bed file) the id is None: the run is a setup of its own."""
+    inp = m.get("inputs") or {}
+    bed_cfg = _config_of(inp.get("bed"))
+    if not bed_cfg:
+        return None, None
+    seed = (bed_cfg.get("bed") or {}).get("seed")
+    bed_cfg = dict(bed_cfg, bed={k: v for k, v in (bed_cfg.get("bed") or {}).items() if k != "seed"})
+    fluid = inp.get("fluid") or {}
+    steps = {}
+    for k, v in sorted(fluid.items()):
+        if k.endswith("_provenance"):
+            try:
+                steps[k] = _config_of(json.loads(v) if isinstance(v, str) else v)
+            except (TypeError, ValueError):
+                steps[k] = v
+    dur = (m.get("bed") or {}).get("duration_periods")
+    key = dict(case=m["case"], periods=None if dur is None else round(float(dur)),
+               fluid=_config_of(fluid), fluid_steps=steps, sediment=_config_of(inp.get("sediment")),
+               bed=bed_cfg)
+    digest = hashlib.sha1(json.dumps(key, sort_keys=True).encode()).hexdigest()[:10]
+    return digest, seed
+
+
 def row_of(m):
     w, b, f, t = m["wave"], m.get("bed") or {}, m.get("fluid") or {}, m.get("transport") or {}
     pl = b.get("power_law") or {}
@@ -111,6 +165,8 @@ def row_of(m):
         streaming_ratio=f.get("streaming_ratio"),
         streaming_direction_agreement=f.get("direction_agreement"),
         suspended_ratio_L8=t.get("suspended_ratio_cycle_mean"), duration_periods=b.get("duration_periods"),
+        bed_seed=setup_of(m)[1], setup=setup_of(m)[0] or "",
+        sediment_git_commit=((m.get("inputs") or {}).get("sediment") or {}).get("git_commit"),
         checks_passed=";".join(k for k, v in ck.items() if v is True),
         checks_failed=";".join(k for k, v in ck.items() if v is False),
     )
@@ -161,13 +217,52 @@ def power_fit_in_sinh_kh(kh, q):
                 xie_p_in_ci95=bool(p - half <= XIE_SLOPE <= p + half))
 
 
+def _groups(rows):
+    """Rows by setup, in first-appearance order; a row without a setup is a group of its own."""
+    out = {}
+    for r in rows:
+        out.setdefault(r.get("setup") or ("run:" + r["run"]), []).append(r)
+    return out
+
+
+def ensembles(rows):
+    """One row per setup (:func:`setup_of`): the Zs,m of its bed realisations, their mean, sample
+    standard deviation (n − 1; None for one bed) and range, and the errors against Xie's measured
+    depth with the ±15 % verdict for the mean and for every bed. A setup whose bed seed repeats
+    holds a duplicate run and is listed with ``n_beds`` counting distinct seeds."""
+    out = []
+    for setup, rs in _groups(rows).items():
+        zs = np.array([r["Zs_m"] for r in rs if r.get("Zs_m") is not None], float)
+        meas = rs[0].get("measured_Zs_m")
+        seeds = [r.get("bed_seed") for r in rs]
+        mean = float(zs.mean()) if zs.size else None
+        err = (lambda v: v / meas - 1.0 if (v is not None and meas) else None)
+        errs = [err(float(v)) for v in zs]
+        out.append(dict(
+            setup="" if setup.startswith("run:") else setup, case=rs[0]["case"],
+            duration_periods=rs[0].get("duration_periods"), n_beds=len(set(seeds)),
+            bed_seeds=";".join(str(x) for x in seeds), runs=";".join(r["run"] for r in rs),
+            git_commits=";".join(sorted({str(r.get("sediment_git_commit"))[:7] for r in rs})),
+            Zs_m_mean=mean, Zs_m_std=float(zs.std(ddof=1)) if zs.size > 1 else None,
+            Zs_m_min=float(zs.min()) if zs.size else None, Zs_m_max=float(zs.max()) if zs.size else None,
+            Zs_m_over_H_mean=mean / rs[0]["H"] if mean is not None else None, measured_Zs_m=meas,
+            error_of_mean_vs_measured=err(mean), error_min_vs_measured=min(errs) if errs else None,
+            error_max_vs_measured=max(errs) if errs else None,
+            mean_within_15pct=None if err(mean) is None else bool(abs(err(mean)) <= GOAL_TOLERANCE),
+            every_bed_within_15pct=bool(all(abs(e) <= GOAL_TOLERANCE for e in errs)) if errs and meas
+            else None))
+    return out
+
+
 def kh_trend(rows):
     """The across-case trend of the relative depth in kh (see the module docstring).
 
     ``S_eq_over_H``: the runs whose equilibrium is identified, one per case (its longest record:
     a longer record of the same case contains the shorter one); ``Zs_m_over_H``: per record length
     (``"60T"``, ...), one run per case (the same case twice at one length, e.g. two sediment sets,
-    is refused for that length with a reason rather than counted twice)."""
+    is refused for that length with a reason rather than counted twice, unless every run of that
+    case at that length is a bed realisation of one setup, :func:`setup_of`: then the setup's mean
+    is the case's point, and ``ensembles`` names the case and its number of beds)."""
     out = {"form": "Q/H = a / sinh(kh)^p", "xie": {"a": XIE_COEFF, "p": XIE_SLOPE}}
     best = {}
     for r in rows:
@@ -186,13 +281,27 @@ def kh_trend(rows):
             by_len.setdefault(f"{round(float(r['duration_periods'])):d}T", []).append(r)
     zs = {}
     for length, rs in sorted(by_len.items(), key=lambda kv: int(kv[0][:-1])):
-        cases = [r["case"] for r in rs]
-        if len(set(cases)) < len(cases):
+        by_case = {}
+        for r in rs:
+            by_case.setdefault(r["case"], []).append(r)
+        points, bad = [], []
+        for case, cr in by_case.items():
+            setups = {r.get("setup") for r in cr}
+            seeds = [r.get("bed_seed") for r in cr]
+            if len(cr) > 1 and (len(setups) > 1 or "" in setups or None in setups
+                                or len(set(seeds)) < len(seeds)):
+                bad.append(case)
+            points.append((cr, float(np.mean([r["Zs_m_over_H"] for r in cr]))))
+        if bad:
             zs[length] = dict(n=len(rs), runs=[r["run"] for r in rs],
-                              reason="a case appears more than once at this record length")
+                              reason=f"a case appears more than once at this record length ({bad}) "
+                                     "other than as bed realisations (bed.seed) of one setup")
             continue
-        f = power_fit_in_sinh_kh([r["kh"] for r in rs], [r["Zs_m_over_H"] for r in rs])
-        f["runs"] = [r["run"] for r in rs]
+        f = power_fit_in_sinh_kh([cr[0]["kh"] for cr, _ in points], [q for _, q in points])
+        f["runs"] = [r["run"] for cr, _ in points for r in cr]
+        ens = {cr[0]["case"]: len(cr) for cr, _ in points if len(cr) > 1}
+        if ens:
+            f["ensembles"] = ens
         zs[length] = f
     out["Zs_m_over_H"] = zs
     return out
@@ -245,6 +354,12 @@ def trend_path(out_csv):
     return out_csv.with_name(out_csv.stem + ".trend.json")
 
 
+def ensembles_path(out_csv):
+    """Where :func:`run_table` writes the bed realisations: ``<table>.ensembles.csv``."""
+    out_csv = Path(out_csv)
+    return out_csv.with_name(out_csv.stem + ".ensembles.csv")
+
+
 def run_table(inputs, out_csv, fig_dir=None):
     ms = load_metrics(inputs)
     out_csv = Path(out_csv)
@@ -259,6 +374,7 @@ def run_table(inputs, out_csv, fig_dir=None):
                          for k, v in r.items()})
     os.replace(tmp, out_csv)
     trend = kh_trend(rows)
+    write_rows_csv(ensembles(rows), ensembles_path(out_csv), ENSEMBLE_COLUMNS)
     tpath = trend_path(out_csv)
     ttmp = tpath.with_name(tpath.name + ".part")
     ttmp.write_text(json.dumps(trend, indent=1))

@@ -422,6 +422,7 @@ rule table:
     output:
         table=report("results/analysis/table.csv", category="Summary", caption="../report/table.rst"),
         trend="results/analysis/table.trend.json",
+        ensembles="results/analysis/table.ensembles.csv",
         figures=report(directory("results/analysis/figures"), patterns=["{name}.png"],
                        category="Summary", caption="../report/summary.rst"),
     params:

@@ -249,6 +249,82 @@ def test_kh_trend_fit_recovers_a_known_law_and_its_uncertainty():
     assert t["Zs_m_over_H"]["180T"]["a"] == pytest.approx(0.9, rel=1e-12)
 
 
+def _realisation(m, run, seed, zs, friction=0.55):
+    """A copy of one run's metrics.json as another bed realisation: its own bed seed, sediment
+    friction and Zs,m (the provenance records the settings: analysis.table.setup_of)."""
+    inputs = dict(m["inputs"])
+    inputs["bed"] = dict(inputs.get("bed") or {}, config_json=json.dumps(
+        {"bed": {"seed": seed, "thickness": 0.04, "x0": 0.0}, "grain": {"diameter": 0.004}}))
+    inputs["sediment"] = dict(inputs.get("sediment") or {}, git_commit="abcdef0123",
+                              config_json=json.dumps({"contact": {"friction": friction}}))
+    return dict(m, run=run, inputs=inputs, bed=dict(m["bed"], Zs_m=zs, Zs_m_over_H=zs / CASE["H"]))
+
+
+def test_bed_realisations_of_one_setup_are_one_ensemble(case_run, tmp_path, capsys):
+    """Runs that differ only in bed.seed are one setup: one row of <table>.ensembles.csv with the
+    mean, sample standard deviation and range of Zs,m, the mean's error against Xie's 1.3 cm
+    (REFERENCE X2) and the ±15 % verdict (issue 5) for the mean and for every bed; another
+    friction is another setup; the trend refuses a case that is there twice other than as
+    realisations of one setup (the same seed twice included)."""
+    out, m, _ = case_run
+    zs = {1: 0.011, 2: 0.013, 3: 0.0145}                 # errors −15.4 %, 0, +11.5 %
+    runs = [_realisation(m, f"xie1/s{s}", s, z) for s, z in zs.items()]
+    runs.append(_realisation(m, "xie1/mu03", 1, 0.02, friction=0.3))
+    runs.append(_realisation(m, "xie1/s1_again", 1, 0.012))
+    paths = []
+    for r in runs:
+        d = tmp_path / r["run"].replace("/", "_")
+        d.mkdir()
+        (d / "metrics.json").write_text(json.dumps(r))
+        paths.append(str(d / "metrics.json"))
+
+    def table(ps, name):
+        rc, _, err = run_cli(["table", "--inputs", *ps, "--out", str(tmp_path / f"{name}.csv")], capsys)
+        assert rc == 0, err
+        with open(tmp_path / f"{name}.ensembles.csv") as fh:
+            ens = list(csv.DictReader(fh))
+        return ens, json.loads((tmp_path / f"{name}.trend.json").read_text())
+
+    ens, trend = table(paths[:4], "four")
+    assert [e["n_beds"] for e in ens] == ["3", "1"]
+    assert ens[0]["runs"] == "xie1/s1;xie1/s2;xie1/s3" and ens[0]["bed_seeds"] == "1;2;3"
+    assert ens[0]["git_commits"] == "abcdef0"
+    v = np.array(list(zs.values()))
+    assert float(ens[0]["Zs_m_mean"]) == pytest.approx(v.mean(), rel=1e-5)
+    assert float(ens[0]["Zs_m_std"]) == pytest.approx(v.std(ddof=1), rel=1e-5)
+    assert (float(ens[0]["Zs_m_min"]), float(ens[0]["Zs_m_max"])) == pytest.approx((0.011, 0.0145))
+    assert float(ens[0]["error_of_mean_vs_measured"]) == pytest.approx(v.mean() / 0.013 - 1, rel=1e-4)
+    assert float(ens[0]["error_min_vs_measured"]) == pytest.approx(0.011 / 0.013 - 1, rel=1e-4)
+    # the mean is within ±15 % of Xie, the first bed (−15.4 %) is not
+    assert (ens[0]["mean_within_15pct"], ens[0]["every_bed_within_15pct"]) == ("True", "False")
+    assert ens[1]["runs"] == "xie1/mu03" and ens[1]["Zs_m_std"] == ""
+    assert ens[1]["setup"] != ens[0]["setup"]
+    (length, fit), = trend["Zs_m_over_H"].items()
+    assert "more than once" in fit["reason"] and "bed realisations" in fit["reason"]
+    # the three beds alone: one point (their mean), named as an ensemble
+    _, trend = table(paths[:3], "three")
+    fit = trend["Zs_m_over_H"][length]
+    assert fit["ensembles"] == {"xie1": 3} and fit["n"] == 1 and "at least 3" in fit["reason"]
+    # the same bed twice is a duplicate, not a realisation
+    _, trend = table([paths[0], paths[4]], "twice")
+    assert "more than once" in trend["Zs_m_over_H"][length]["reason"]
+
+
+def test_kh_trend_fits_the_mean_of_a_cases_bed_realisations():
+    """Xie's law Q = 0.4/sinh(kh)^1.35 (REFERENCE X1) through tests 1-4, test 4 on two beds at
+    0.8 and 1.2 times the law: the fit takes their mean and recovers a and p to 1e-12."""
+    from analysis.table import kh_trend
+    kh = [1.1012, 0.9415, 0.7860, 0.6274]                  # REFERENCE W2
+    law = lambda k: 0.4 / np.sinh(k) ** 1.35                # noqa: E731
+    rows = [dict(run=f"xie{i}/a", case=f"xie{i}", kh=k, Zs_m_over_H=law(k), duration_periods=60,
+                 setup=f"s{i}", bed_seed=1) for i, k in zip((1, 2, 3), kh)]
+    rows += [dict(run=f"xie4/seed{s}", case="xie4", kh=kh[3], Zs_m_over_H=law(kh[3]) * f,
+                  duration_periods=60, setup="s4", bed_seed=s) for s, f in ((1, 0.8), (2, 1.2))]
+    fit = kh_trend(rows)["Zs_m_over_H"]["60T"]
+    assert fit["p"] == pytest.approx(1.35, rel=1e-12) and fit["a"] == pytest.approx(0.4, rel=1e-12)
+    assert fit["n"] == 4 and fit["ensembles"] == {"xie4": 2}
+
+
 def test_paraview_export_reads_back(inputs, tmp_path, capsys, monkeypatch):
     d, info = inputs
     out = tmp_path / "pv"
