@@ -142,6 +142,7 @@ def row_of(m):
     sat = b.get("saturation") or {}
     ck = m.get("checks", {})
     flanks = first_hole_flanks(m)
+    setup, seed = setup_of(m)
     A = wave_theory.node_excursion_amplitude(w["H"], w["T"], w["h"], k=w["kh"] / w["h"])
     return dict(
         run=m["run"], case=m["case"], T=w["T"], H=w["H"], h=w["h"], L=w["L"], kh=w["kh"], h_over_L=w["h_over_L"],
@@ -165,7 +166,7 @@ def row_of(m):
         streaming_ratio=f.get("streaming_ratio"),
         streaming_direction_agreement=f.get("direction_agreement"),
         suspended_ratio_L8=t.get("suspended_ratio_cycle_mean"), duration_periods=b.get("duration_periods"),
-        bed_seed=setup_of(m)[1], setup=setup_of(m)[0] or "",
+        bed_seed=seed, setup=setup or "",
         sediment_git_commit=((m.get("inputs") or {}).get("sediment") or {}).get("git_commit"),
         checks_passed=";".join(k for k, v in ck.items() if v is True),
         checks_failed=";".join(k for k, v in ck.items() if v is False),
