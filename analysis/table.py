@@ -238,7 +238,7 @@ def ensembles(rows):
         seeds = [r.get("bed_seed") for r in rs]
         mean = float(zs.mean()) if zs.size else None
         err = (lambda v: v / meas - 1.0 if (v is not None and meas) else None)
-        errs = [err(float(v)) for v in zs]
+        errs = [err(float(v)) for v in zs] if meas else []      # a case without a measured depth: none
         out.append(dict(
             setup="" if setup.startswith("run:") else setup, case=rs[0]["case"],
             duration_periods=rs[0].get("duration_periods"), n_beds=len(set(seeds)),
@@ -250,7 +250,7 @@ def ensembles(rows):
             error_of_mean_vs_measured=err(mean), error_min_vs_measured=min(errs) if errs else None,
             error_max_vs_measured=max(errs) if errs else None,
             mean_within_15pct=None if err(mean) is None else bool(abs(err(mean)) <= GOAL_TOLERANCE),
-            every_bed_within_15pct=bool(all(abs(e) <= GOAL_TOLERANCE for e in errs)) if errs and meas
+            every_bed_within_15pct=bool(all(abs(e) <= GOAL_TOLERANCE for e in errs)) if errs
             else None))
     return out
 

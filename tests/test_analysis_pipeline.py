@@ -323,6 +323,13 @@ def test_kh_trend_fits_the_mean_of_a_cases_bed_realisations():
     fit = kh_trend(rows)["Zs_m_over_H"]["60T"]
     assert fit["p"] == pytest.approx(1.35, rel=1e-12) and fit["a"] == pytest.approx(0.4, rel=1e-12)
     assert fit["n"] == 4 and fit["ensembles"] == {"xie4": 2}
+    # a case without a measured depth: the pooled depths, and no verdict rather than an error
+    from analysis.table import ensembles
+    rows = [dict(r, H=0.055, Zs_m=r["Zs_m_over_H"] * 0.055, measured_Zs_m=None) for r in rows[3:]]
+    (e,) = ensembles(rows)
+    assert e["n_beds"] == 2 and e["Zs_m_mean"] == pytest.approx(law(kh[3]) * 0.055, rel=1e-12)
+    assert e["error_of_mean_vs_measured"] is None and e["mean_within_15pct"] is None
+    assert e["every_bed_within_15pct"] is None and e["error_min_vs_measured"] is None
 
 
 def test_paraview_export_reads_back(inputs, tmp_path, capsys, monkeypatch):
