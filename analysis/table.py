@@ -349,16 +349,19 @@ def read_csv_columns(path):
     return out
 
 
+def _beside(out_csv, suffix):
+    out_csv = Path(out_csv)
+    return out_csv.with_name(out_csv.stem + suffix)
+
+
 def trend_path(out_csv):
     """Where :func:`run_table` writes the trend in kh: ``<table>.trend.json`` next to the CSV."""
-    out_csv = Path(out_csv)
-    return out_csv.with_name(out_csv.stem + ".trend.json")
+    return _beside(out_csv, ".trend.json")
 
 
 def ensembles_path(out_csv):
     """Where :func:`run_table` writes the bed realisations: ``<table>.ensembles.csv``."""
-    out_csv = Path(out_csv)
-    return out_csv.with_name(out_csv.stem + ".ensembles.csv")
+    return _beside(out_csv, ".ensembles.csv")
 
 
 def run_table(inputs, out_csv, fig_dir=None):
