@@ -20,7 +20,7 @@ and process-CPU seconds) and scored from its output file alone:
   HealthError`: NaN, density band, particle leaving the domain, dt floor, moved too far);
   any other exception is recorded with ``guard`` = its class (a failure the guards missed).
 
-A point's ``spec``: ``{"study": ..., "name": ..., "case": ..., "knob": ..., "value": ...,
+A point's ``spec``: ``{"study": ..., "kind": ..., "name": ..., "case": ..., "knob": ..., "value": ...,
 "set": {"dotted.key": value, ...}, "periods": n, "spinup": n, "frames_per_period": n}`` for
 the flume (keys of ``config/flume/default.yaml``'s ``flume:`` section, dotted), or
 ``{"study": "dambreak", "particles_across": n, "set": {"solver.cfl": ...}}``. The workflow
@@ -42,6 +42,19 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 log = logging.getLogger("benchmarks.study_sph")
+
+
+# a tradeoff study's name -> the scene it runs (its kind); two studies of one kind differ in
+# their base: ``standing_wave`` around the study base of the first rows (Verlet, CFL 0.2),
+# ``standing_wave_default`` around the flume's shipped default (symplectic, CFL 0.4)
+TRADEOFF_KINDS = {"standing_wave": "standing_wave", "standing_wave_default": "standing_wave",
+                  "dambreak": "dambreak"}
+
+
+def point_kind(spec: dict) -> str:
+    """The scene a point runs: ``spec['kind']``, else its study's kind (rows made before the
+    kind existed carry the study only)."""
+    return spec.get("kind") or TRADEOFF_KINDS.get(spec["study"], spec["study"])
 
 
 # ---------------------------------------------------------------------------------------------
@@ -105,7 +118,7 @@ def check_points(points: dict) -> None:
     this at parse time). Raises ValueError."""
     for name, spec in points.items():
         try:
-            if spec["study"] == "dambreak":
+            if point_kind(spec) == "dambreak":
                 dambreak_point_config(spec)
             else:
                 flume_point_plan(spec)
@@ -122,8 +135,9 @@ def run_flume_point(spec: dict, threads=1, keep=None) -> dict:
     periods = int(spec.get("periods", 9))
     plan = flume_point_plan(spec)
     spinup = int(plan.section["run"]["spinup_periods"])
-    row = dict(study=spec["study"], name=spec.get("name", ""), knob=spec.get("knob", ""),
-               value=str(spec.get("value", "")), knobs=spec.get("knobs"), case=plan.case_name, dp=plan.dp,
+    row = dict(study=spec["study"], kind=point_kind(spec), name=spec.get("name", ""),
+               knob=spec.get("knob", ""), value=str(spec.get("value", "")), knobs=spec.get("knobs"),
+               case=plan.case_name, dp=plan.dp,
                H_over_dp=plan.H / plan.dp, periods=periods, threads=threads,
                settings=json.dumps(spec.get("set", {}), sort_keys=True))
     with tempfile.TemporaryDirectory() as tmp:
@@ -168,7 +182,7 @@ def run_dambreak_point(spec: dict, threads=1) -> dict:
     from fluid_stage.simulation import HealthError
     n_across = int(spec.get("particles_across", 20))
     cfg = dambreak_point_config(spec)
-    row = dict(study="dambreak", name=spec.get("name", ""), knob=spec.get("knob", ""),
+    row = dict(study="dambreak", kind="dambreak", name=spec.get("name", ""), knob=spec.get("knob", ""),
                value=str(spec.get("value", "")), knobs=spec.get("knobs"), particles_across=n_across, threads=threads,
                settings=json.dumps(spec.get("set", {}), sort_keys=True))
     with tempfile.TemporaryDirectory() as tmp:
@@ -199,11 +213,12 @@ def run_dambreak_point(spec: dict, threads=1) -> dict:
 
 
 def run_point(spec: dict, threads=1) -> dict:
-    if spec["study"] == "dambreak":
+    kind = point_kind(spec)
+    if kind == "dambreak":
         return run_dambreak_point(spec, threads)
-    if spec["study"] in ("standing_wave", "stability"):
+    if kind in ("standing_wave", "stability"):
         return run_flume_point(spec, threads)
-    raise ValueError(f"study = {spec['study']!r}: allowed dambreak, standing_wave, stability")
+    raise ValueError(f"study = {spec['study']!r}: allowed {', '.join(TRADEOFF_KINDS)}, stability")
 
 
 # ---------------------------------------------------------------------------------------------
@@ -231,10 +246,14 @@ def expand_points(cfg: dict) -> dict:
             raise ValueError(f"config key studies.sph.{where}: periods = {periods}, spinup = {spinup} "
                              f"is not allowed: spinup >= 3 and periods - spinup >= 1 (the scored periods)")
     for study, sec in (sph.get("tradeoff") or {}).items():
+        if study not in TRADEOFF_KINDS:
+            raise ValueError(f"config key studies.sph.tradeoff.{study}: unknown study; allowed "
+                             f"{', '.join(TRADEOFF_KINDS)}")
+        kind = TRADEOFF_KINDS[study]
         base = dict(sec.get("base", {}))
         common = {k: sec[k] for k in ("case", "periods", "spinup", "frames_per_period")
                   if k in sec}
-        if study != "dambreak":
+        if kind != "dambreak":
             scored(common, f"tradeoff.{study}")
         base_across = sec.get("particles_across", 20)
         for knob, values in sec["knobs"].items():
@@ -247,9 +266,9 @@ def expand_points(cfg: dict) -> dict:
                     is_base = knob in base and base[knob] == v
                 name = (f"{study}__base" if is_base else
                         f"{study}__{_slug(knob.split('.')[-1])}-{_slug(v)}")
-                spec = points.setdefault(name, dict(common, study=study, name=name,
+                spec = points.setdefault(name, dict(common, study=study, kind=kind, name=name,
                                                     set=setting, knobs=[]))
-                if study == "dambreak":
+                if kind == "dambreak":
                     spec["particles_across"] = across
                 spec["knobs"].append([knob, v])
                 spec["knob"], spec["value"] = ("base", "base") if is_base else (knob, v)
@@ -287,19 +306,20 @@ def collect(rows_dir, out_dir) -> dict:
     written = []
     trade = []
     for r in rows:
-        if r["study"] in ("standing_wave", "dambreak"):
+        if r["study"] in TRADEOFF_KINDS:
             for knob, value in r.get("knobs") or [[r["knob"], r["value"]]]:
                 trade.append(dict(r, knob=knob, value=str(value)))
     if trade:
         TR.mark_pareto(trade, group_keys=("study",))
         written.append(TR.write_csv(trade, out / "sph_tradeoff.csv"))
-        for study, label in (("standing_wave", "max(|range/2H - 1|, |u_node/theory - 1|)"),
-                             ("dambreak", "max |Z - Z_MM| (T <= 2.5, no shift)")):
+        labels = {"standing_wave": "max(|range/2H - 1|, |u_node/theory - 1|)",
+                  "dambreak": "max |Z - Z_MM| (T <= 2.5, no shift)"}
+        for study, kind in TRADEOFF_KINDS.items():
             sel = [r for r in trade if r["study"] == study]
             if sel:
                 written.append(TR.speed_accuracy_figure(
                     sel, out / f"sph_tradeoff_{study}", f"WCSPH {study}: cost vs error "
-                    f"(one knob at a time from the base)", error_label=label))
+                    f"(one knob at a time from the base)", error_label=labels[kind]))
     stab = [r for r in rows if r["study"] == "stability"]
     if stab:
         for r in stab:

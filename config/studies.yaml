@@ -24,6 +24,21 @@ studies:
           solver.integrator: [verlet, symplectic]
           physics.viscosity: [laminar_sps, artificial, laminar]
           physics.density_diffusion: [none, molteni, fourtakas]
+      # The same standing wave around the flume's shipped default (config/flume/default.yaml:
+      # symplectic at CFL 0.4, Laminar+SPS, Fourtakas; dp 0.015 as above), so that the default
+      # itself is a point of a chart: its resolution, its CFL up to the stability map's 0.8.
+      standing_wave_default:
+        case: xie2
+        periods: 9
+        spinup: 6
+        frames_per_period: 25
+        base: {dp: 0.015, solver.cfl: 0.4, solver.integrator: symplectic,
+               physics.viscosity: laminar_sps, physics.density_diffusion: fourtakas}
+        knobs:
+          dp: [0.025, 0.015, 0.01, 0.0075]
+          solver.cfl: [0.2, 0.4, 0.6, 0.8]
+          physics.viscosity: [laminar_sps, laminar]
+          physics.density_diffusion: [fourtakas, molteni]
       # Martin & Moyce dam break (config/scenes/dambreak_validation.yaml), front error T <= 2.5.
       dambreak:
         particles_across: 20

@@ -154,7 +154,7 @@ properties:
     default: {}
     description: >
       Issue-6 studies (config/studies.yaml; target `studies`): `threads` per SPH point,
-      `sph.tradeoff.<standing_wave|dambreak>` (case, periods, spinup, frames_per_period,
+      `sph.tradeoff.<standing_wave|standing_wave_default|dambreak>` (case, periods, spinup, frames_per_period,
       base {dotted flume/scene key: value}, knobs {dotted key: [values]}), `sph.stability`
       (case, periods, spinup, base, axes {dotted key: [values]}, extra {label: settings}),
       `dem.enabled`. Point definitions: benchmarks/study_sph.py.
@@ -171,7 +171,7 @@ properties:
             additionalProperties: false
             description: "one knob varied at a time around a base setting, per study"
             properties:
-              standing_wave:
+              standing_wave: &standing_wave_study
                 type: object
                 additionalProperties: false
                 required: [knobs]
@@ -183,6 +183,9 @@ properties:
                   frames_per_period: {type: integer, minimum: 1, default: 25, description: "stored frames per period"}
                   base: {type: object, description: "{dotted flume key: value} every point starts from"}
                   knobs: {type: object, minProperties: 1, additionalProperties: {type: array, minItems: 1}, description: "{dotted flume key, or dp: [values]}"}
+              standing_wave_default:
+                <<: *standing_wave_study
+                description: "the same standing wave around another base (config/studies.yaml: the flume's shipped default), its own chart and Pareto front"
               dambreak:
                 type: object
                 additionalProperties: false
