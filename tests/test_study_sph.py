@@ -141,3 +141,42 @@ def test_pareto_front():
     cost = [1, 2, 3, 4, 0.5]
     err = [0.5, 0.2, 0.3, 0.1, math.nan]
     assert TR.pareto_front(cost, err) == [0, 1, 3]
+
+
+def test_the_default_study_sits_on_the_shipped_flume_default_and_charts_apart(tmp_path):
+    """``standing_wave_default`` is the standing-wave study around the flume's shipped default
+    (config/flume/default.yaml): its base must be that default's integrator, CFL, viscosity and
+    diffusion (a changed default without the study fails here); it runs the standing-wave scene
+    (its kind), gets its own Pareto front and chart in ``collect``, and a misspelt study name is
+    one error naming it."""
+    cfg = yaml.safe_load((ROOT / "config" / "studies.yaml").read_text())["studies"]
+    flume = yaml.safe_load((ROOT / "config" / "flume" / "default.yaml").read_text())["flume"]
+    base = cfg["sph"]["tradeoff"]["standing_wave_default"]["base"]
+    for key in ("solver.cfl", "solver.integrator", "physics.viscosity", "physics.density_diffusion"):
+        sec, name = key.split(".")
+        assert base[key] == flume[sec][name], key
+    pts = S.expand_points(cfg)
+    dflt = {n: p for n, p in pts.items() if p["study"] == "standing_wave_default"}
+    assert dflt and all(S.point_kind(p) == "standing_wave" for p in dflt.values())
+    assert all(S.point_kind(p) == p["study"] for p in pts.values()
+               if p["study"] in ("standing_wave", "dambreak"))
+    assert S.point_kind({"study": "standing_wave"}) == "standing_wave"     # rows without a kind
+    with pytest.raises(ValueError, match=r"studies\.sph\.tradeoff\.standing_wav: unknown study"):
+        S.expand_points({"sph": {"tradeoff": {"standing_wav": {"knobs": {"dp": [0.02]}}}}})
+    # collect: two standing-wave studies, one front each (the cheaper one's best point would
+    # dominate the other study's if they were pooled)
+    rows = tmp_path / "rows"
+    rows.mkdir()
+    for study, cost, err in (("standing_wave", 10.0, 0.10), ("standing_wave", 20.0, 0.05),
+                             ("standing_wave_default", 30.0, 0.20), ("standing_wave_default", 40.0, 0.15)):
+        r = dict(study=study, name=f"{study}__{cost}", knob="dp", value=str(cost), cpu_s=cost,
+                 error=err, status="ok", case="xie2")
+        (rows / f"{study}__{int(cost)}.json").write_text(json.dumps(r))
+    out = S.collect(rows, tmp_path / "out")
+    csv = (tmp_path / "out" / "sph_tradeoff.csv").read_text().splitlines()
+    head = csv[0].split(",")
+    on_front = {(line.split(",")[head.index("study")], line.split(",")[head.index("cpu_s")]):
+                line.split(",")[head.index("pareto")] for line in csv[1:]}
+    assert set(on_front.values()) == {"True"}, on_front        # each point is on its own front
+    assert any(f.endswith("sph_tradeoff_standing_wave_default.png") for f in out["files"])
+    assert any(f.endswith("sph_tradeoff_standing_wave.png") for f in out["files"])
