@@ -135,6 +135,7 @@ def fig09_max_scour(points, stem, depth=0.30, s_eq_fit=None):
     # Xie: S/H = 0.4 / sinh(kh)^1.35 with kh = 2π h/L (REFERENCE X1)
     ax.plot(hl, 0.4 / np.sinh(2 * np.pi * hl) ** 1.35, "k-", label="Xie S/H = 0.4/sinh(kh)^1.35")
     any_eq = False
+    stacked = {}                 # runs at one h/L (bed realisations): labels stacked, not overprinted
     for p in points:
         ax.plot(p["h_over_L"], p["zs_m_over_H"], "bs", label=None)
         if p.get("measured_over_H") is not None:
@@ -142,7 +143,10 @@ def fig09_max_scour(points, stem, depth=0.30, s_eq_fit=None):
         if p.get("s_eq_over_H") is not None:
             ax.plot(p["h_over_L"], p["s_eq_over_H"], "b^", mfc="none", label=None)
             any_eq = True
-        ax.annotate(p["name"], (p["h_over_L"], p["zs_m_over_H"]), fontsize=7)
+        j = stacked.setdefault(round(p["h_over_L"], 6), 0)
+        stacked[round(p["h_over_L"], 6)] += 1
+        ax.annotate(p["name"], (p["h_over_L"], p["zs_m_over_H"]), xytext=(4, 4 - 10 * j),
+                    textcoords="offset points", fontsize=6, rotation=25)
     ax.plot([], [], "bs", label="numerical Zs,m")
     if any_eq:
         ax.plot([], [], "b^", mfc="none", label="numerical S_eq (identified)")
