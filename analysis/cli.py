@@ -83,6 +83,11 @@ def _parser():
     nb.add_argument("--x-over-L", nargs="+", type=float, default=None,
                     help="positions x/L (default: 0.05 .. 0.45, analysis/near_bed.py)")
     nb.add_argument("--out", required=True, help="CSV file")
+    sh = sub.add_parser("surface-harmonics", help="first and second harmonics of the gauge "
+                                                  "elevations of fluid files (a free second "
+                                                  "harmonic beats along the flume)")
+    sh.add_argument("--fluid", nargs="+", required=True, help="fluid-field files (with eta)")
+    sh.add_argument("--out", required=True, help="CSV file")
     ml = sub.add_parser("mobile-layer", help="depth of the mobile layer in an x-window of a sediment "
                                              "file, and the bed left over its fixed bottom")
     ml.add_argument("--sediment", required=True, help="sediment file")
@@ -103,6 +108,18 @@ def cmd_mobile_layer(args):
         print(f"{r['t_over_T']:6.1f} T: top {r['top_over_floor_D']:5.1f} D over the floor, lowest moving "
               f"grain {r['lowest_moving_over_floor_D']:5.1f} D, mobile layer {r['mobile_depth_D']:4.1f} D "
               f"({r['n_moving']}/{r['n_grains']} grains)")
+
+
+def cmd_surface_harmonics(args):
+    from .near_bed import surface_harmonics, write_surface_rows
+    rows = []
+    for path in args.fluid:
+        rows += surface_harmonics(path)
+    write_surface_rows(rows, args.out)
+    for r in rows:
+        print(f"{Path(r['file']).name} ({r['source']}) gauge x/L {r['x_over_L']:.3f}: first harmonic "
+              f"{r['amp1'] * 1e3:.2f} mm, second {r['amp2'] * 1e3:.2f} mm ({r['amp2_over_amp1']:.3f}), "
+              f"{r['periods']} periods")
 
 
 def cmd_near_bed(args):
@@ -262,7 +279,7 @@ def cmd_synthetic(args):
 
 COMMANDS = {"case": cmd_case, "table": cmd_table, "export-paraview": cmd_export, "animate": cmd_animate,
             "bedflux": cmd_bedflux, "synthetic": cmd_synthetic, "scour-fit": cmd_scour_fit,
-            "near-bed": cmd_near_bed, "mobile-layer": cmd_mobile_layer}
+            "near-bed": cmd_near_bed, "surface-harmonics": cmd_surface_harmonics, "mobile-layer": cmd_mobile_layer}
 
 
 def main(argv=None):

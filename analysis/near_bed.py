@@ -20,6 +20,13 @@ goes as u^3 or steeper turns a few per cent of amplitude into ten or more of sco
 
 CLI: ``python -m analysis near-bed --fluid A.nc [B.nc ...] --heights 0.004 0.01 0.03
 [--x-over-L 0.125 0.25 ...] --out forcing.csv``.
+
+The surface counterpart, :func:`surface_harmonics` (``python -m analysis surface-harmonics
+--fluid A.nc [B.nc ...] --out eta.csv``): the first and second harmonics of the elevation
+``eta(time, gauge)`` at each gauge over the whole periods that end the stored record,
+(t_end - nT, t_end]. A paddle that sheds a free second harmonic (wavenumber k2 != 2k) makes the
+second harmonic beat along the flume over 2 pi / |k2 - 2k|; the bound one of a standing wave repeats
+every L/2. Comparing its amplitude at the antinodes (x = 0, L/2, L) tells the two apart.
 """
 from __future__ import annotations
 
@@ -29,6 +36,8 @@ from . import wave_theory as wt
 from .io import AnalysisInputError, open_fluid, write_rows_csv
 
 DEFAULT_X_OVER_L = (0.05, 0.1, 0.125, 0.15, 0.2, 0.25, 0.3, 0.35, 0.375, 0.4, 0.45)
+SURFACE_COLUMNS = ("file", "source", "gauge_x", "x_over_L", "periods", "amp1", "amp2",
+                   "amp2_over_amp1")
 COLUMNS = ("file", "source", "z", "x", "x_over_L", "amp", "amp_theory", "amp_ratio", "mean",
            "mean_theory", "amp2", "u_max", "u_min", "skewness")
 
@@ -88,3 +97,39 @@ def near_bed_forcing(path, heights, x_over_L=DEFAULT_X_OVER_L):
 
 def write_rows(rows, out):
     write_rows_csv(rows, out, COLUMNS)
+
+
+def surface_harmonics(path):
+    """Rows (dicts with SURFACE_COLUMNS): first and second harmonic amplitudes of ``eta`` at each
+    gauge of ``path`` over the whole periods ending the stored record (the mean removed)."""
+    fl = open_fluid(path)
+    try:
+        s = fl.summary
+        if "eta" not in fl.ds.variables or fl.ds["eta"].shape[1] == 0:
+            raise AnalysisInputError(f"surface-harmonics: {path}: the file has no gauge "
+                                     f"elevations (variable eta)")
+        T, h = float(s["wave_T"]), float(s["wave_h"])
+        L = wt.wavelength(T, h)
+        t = fl.time
+        n = int(np.floor((t[-1] - t[0]) / T + 1e-6))
+        if n < 1 or t.size < 5:
+            raise AnalysisInputError(f"surface-harmonics: {path}: the record ({t[-1] - t[0]:.3g} s, "
+                                     f"{t.size} frames) holds no whole period of {T} s")
+        sel = t > t[-1] - n * T + 1e-9 * T          # half-open (t_end - nT, t_end]
+        tt = t[sel]
+        eta = np.asarray(np.ma.filled(fl.ds["eta"][:], np.nan), dtype=np.float64)[sel]
+        eta = eta - eta.mean(axis=0)
+        om = 2.0 * np.pi / T
+        a1 = 2.0 * np.abs((eta * np.exp(-1j * om * tt)[:, None]).mean(axis=0))
+        a2 = 2.0 * np.abs((eta * np.exp(-2j * om * tt)[:, None]).mean(axis=0))
+        gx = np.asarray(fl.ds["gauge_x"][:], dtype=np.float64)
+        return [dict(file=str(path), source=str(s.get("source", "")), gauge_x=float(x),
+                     x_over_L=float(x) / L, periods=n, amp1=float(b1), amp2=float(b2),
+                     amp2_over_amp1=float(b2 / b1) if b1 > 0 else float("nan"))
+                for x, b1, b2 in zip(gx, a1, a2)]
+    finally:
+        fl.close()
+
+
+def write_surface_rows(rows, out):
+    write_rows_csv(rows, out, SURFACE_COLUMNS)

@@ -37,12 +37,13 @@ def fluid_attrs(case, name="synthetic", source="analytic", converged=(None, None
 
 def write_fluid_file(path, case, x, z, times, mean_u=None, mean_w=None, gauge_x=(0.0,),
                      name="synthetic", converged=(None, None), cycle_phases=0, bed_row_fraction=0.5,
-                     u2=None):
+                     u2=None, eta2=None):
     """Standing wave + steady current ``mean_u(x, z)`` (callables on meshgrids) on the grid.
 
     ``u2(x, z)``, if given, adds a second harmonic ``u2 cos(2 w t)`` to u only (the first harmonic
     goes as sin(w t)): a known-answer input for harmonic and skewness diagnostics, not a
-    divergence-free flow.
+    divergence-free flow. ``eta2(gauge_x)``, if given, adds ``eta2 cos(2 w t)`` to the gauges'
+    elevation (whose first harmonic is ``H cos(kx) cos(w t)``), for the surface-harmonic diagnostic.
     """
     T, H, h = case["T"], case["H"], case["h"]
     k = wave_theory.wavenumber(T, h)
@@ -63,10 +64,11 @@ def write_fluid_file(path, case, x, z, times, mean_u=None, mean_w=None, gauge_x=
         return u, w, frac
 
     gx = np.asarray(gauge_x, float)
+    e2 = np.zeros_like(gx) if eta2 is None else np.asarray(eta2(gx), float)
     with FieldWriter(path, x, z, gx, fluid_attrs(case, name, converged=converged)) as fw:
         for t in times:
             u, w, frac = frame(t)
-            fw.append(t, u, w, frac, H * np.cos(k * gx) * np.cos(om * t))
+            fw.append(t, u, w, frac, H * np.cos(k * gx) * np.cos(om * t) + e2 * np.cos(2 * om * t))
         if cycle_phases:
             t0 = converged[0] or 0.0
             ph = np.arange(cycle_phases) / cycle_phases

@@ -83,3 +83,34 @@ def test_second_harmonic_and_skewness_known_answer(tmp_path):
 def test_linear_field_has_no_second_harmonic_or_skewness(field):
     for r in near_bed_forcing(field, [0.005], (0.125, 0.2, 0.375)):
         assert r["amp2"] < 1e-4 * r["amp"] and abs(r["skewness"]) < 1e-3
+
+
+def test_surface_harmonics_known_answer(tmp_path):
+    # eta = H cos(kx) cos(wt) + e2(x) cos(2wt) at the gauges (analysis.synthetic): the first
+    # harmonic is H |cos kx|, the second |e2(x)|, exact on whole periods (41 frames on 20 per
+    # period: 2 whole periods, the first frame outside the half-open window); float32: 1e-5.
+    T, H, h = CASE["T"], CASE["H"], CASE["h"]
+    L, k = wt.wavelength(T, h), wt.wavenumber(T, h)
+    gx = np.array([0.0, 0.1, 0.3, 0.5]) * L
+
+    def e2(x):
+        return 0.004 * np.cos(2 * k * x) + 0.001 * np.cos(1.6 * k * x)      # bound + a free part
+
+    path = synthetic.write_fluid_file(tmp_path / "e.nc", CASE, np.arange(0.0, 0.6 * L, 0.02),
+                                      np.arange(0.0, 0.31, 0.01), np.arange(0, 41) * T / 20,
+                                      gauge_x=gx, converged=(0.0, 2 * T), eta2=e2)
+    from analysis.near_bed import surface_harmonics
+    rows = surface_harmonics(path)
+    assert [r["periods"] for r in rows] == [2] * 4
+    for r, x in zip(rows, gx):
+        assert r["x_over_L"] == pytest.approx(x / L)
+        assert r["amp1"] == pytest.approx(H * abs(math.cos(k * x)), rel=1e-4, abs=1e-6)
+        assert r["amp2"] == pytest.approx(abs(e2(x)), rel=1e-4, abs=1e-6)
+    out = tmp_path / "e.csv"
+    assert main(["surface-harmonics", "--fluid", str(path), "--out", str(out)]) in (0, None)
+    assert len(list(csv.DictReader(out.open()))) == 4
+    short = synthetic.write_fluid_file(tmp_path / "s.nc", CASE, np.arange(0.0, 0.6 * L, 0.02),
+                                       np.arange(0.0, 0.31, 0.01), np.arange(0, 5) * T / 20,
+                                       gauge_x=gx, converged=(0.0, T))
+    with pytest.raises(AnalysisInputError, match="holds no whole period"):
+        surface_harmonics(short)
