@@ -143,8 +143,8 @@ def fig09_max_scour(points, stem, depth=0.30, s_eq_fit=None):
         if p.get("s_eq_over_H") is not None:
             ax.plot(p["h_over_L"], p["s_eq_over_H"], "b^", mfc="none", label=None)
             any_eq = True
-        j = stacked.setdefault(round(p["h_over_L"], 6), 0)
-        stacked[round(p["h_over_L"], 6)] += 1
+        key = round(p["h_over_L"], 6)
+        j = stacked[key] = stacked.get(key, -1) + 1
         ax.annotate(p["name"], (p["h_over_L"], p["zs_m_over_H"]), xytext=(4, 4 - 10 * j),
                     textcoords="offset points", fontsize=6, rotation=25)
     ax.plot([], [], "bs", label="numerical Zs,m")

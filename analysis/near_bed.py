@@ -34,6 +34,8 @@ import numpy as np
 
 from . import wave_theory as wt
 from .io import AnalysisInputError, open_fluid, write_rows_csv
+from .streaming import whole_period_window
+from .transport import trailing_periods
 
 DEFAULT_X_OVER_L = (0.05, 0.1, 0.125, 0.15, 0.2, 0.25, 0.3, 0.35, 0.375, 0.4, 0.45)
 SURFACE_COLUMNS = ("file", "source", "gauge_x", "x_over_L", "periods", "amp1", "amp2",
@@ -111,11 +113,12 @@ def surface_harmonics(path):
         T, h = float(s["wave_T"]), float(s["wave_h"])
         L = wt.wavelength(T, h)
         t = fl.time
-        n = int(np.floor((t[-1] - t[0]) / T + 1e-6))
-        if n < 1 or t.size < 5:
+        win = whole_period_window(t[0], t[-1], T)
+        if win is None or t.size < 5:
             raise AnalysisInputError(f"surface-harmonics: {path}: the record ({t[-1] - t[0]:.3g} s, "
                                      f"{t.size} frames) holds no whole period of {T} s")
-        sel = t > t[-1] - n * T + 1e-9 * T          # half-open (t_end - nT, t_end]
+        n = win[2]
+        sel = trailing_periods(t, t[-1], n, T)
         tt = t[sel]
         eta = np.asarray(np.ma.filled(fl.ds["eta"][:], np.nan), dtype=np.float64)[sel]
         eta = eta - eta.mean(axis=0)
