@@ -5,6 +5,8 @@
 #   snakemake results/analysis/xie3/kn16_bed6cm_seed2/metrics.json --profile profiles/default \
 #     --configfile config/paper.yaml config/kn16.yaml config/height_calibration.yaml \
 #                  config/bed_thickness.yaml config/bed_seed2.yaml --config 'cases=[xie3]'
+# Results (docs/results.md § A second bed): against seed 1 the 60 T Zs,m moves by +8.3, -5.2, -0.8 and -2.4 %
+# (tests 1-4: 1.388, 2.870, 1.992, 1.914 cm); no goal-7 verdict changes.
 sediment:
   sets:
     kn16_seed2:        {contact.dt: 1.8e-5, bed.seed: 2}
