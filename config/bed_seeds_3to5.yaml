@@ -1,0 +1,18 @@
+# More random beds (bed.seed 3, 4, 5) for tests 1 and 2 at 60 T, the two tests that meet goal 7
+# (Zs,m within +-15 % of Xie) on seeds 1 and 2: whether they meet it on every bed, and the
+# bed-to-bed spread from more than one pair (docs/results.md § More beds for tests 1 and 2).
+# Same sets as config/kn16.yaml and config/bed_thickness.yaml with other seeds. Use with those files:
+#   snakemake results/analysis/xie1/kn16_seed3/metrics.json --profile profiles/default \
+#     --configfile config/paper.yaml config/kn16.yaml config/height_calibration.yaml \
+#                  config/bed_seeds_3to5.yaml --config 'cases=[xie1]'
+#   snakemake results/analysis/xie2/kn16_bed6cm_seed3/metrics.json --profile profiles/default \
+#     --configfile config/paper.yaml config/kn16.yaml config/height_calibration.yaml \
+#                  config/bed_thickness.yaml config/bed_seeds_3to5.yaml --config 'cases=[xie2]'
+sediment:
+  sets:
+    kn16_seed3:        {contact.dt: 1.8e-5, bed.seed: 3}
+    kn16_seed4:        {contact.dt: 1.8e-5, bed.seed: 4}
+    kn16_seed5:        {contact.dt: 1.8e-5, bed.seed: 5}
+    kn16_bed6cm_seed3: {contact.dt: 1.8e-5, bed.thickness: 0.06, bed.seed: 3}
+    kn16_bed6cm_seed4: {contact.dt: 1.8e-5, bed.thickness: 0.06, bed.seed: 4}
+    kn16_bed6cm_seed5: {contact.dt: 1.8e-5, bed.thickness: 0.06, bed.seed: 5}
