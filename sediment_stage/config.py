@@ -13,6 +13,8 @@ from pathlib import Path
 import jsonschema
 import yaml
 
+from field_contract.yaml12 import yaml_load
+
 from . import contact as C
 from .engine import ContactParams, HealthBounds
 from .fluid_forces import DRAG_LAWS, LIFT_MODELS
@@ -240,31 +242,6 @@ def validate(cfg: dict) -> dict:
                           f"thaws before the surface reaches the depth where it froze)")
     contact_parameters(cfg)      # raises on Δt above the stability limit
     return cfg
-
-
-def _yaml12_float_loader():
-    """SafeLoader whose implicit floats include an exponent without a '.' (YAML 1.2)."""
-    import re
-
-    import yaml
-
-    class _Loader(yaml.SafeLoader):
-        pass
-    _Loader.add_implicit_resolver(
-        "tag:yaml.org,2002:float", re.compile(r"^[-+]?[0-9][0-9_]*(?:\.[0-9_]*)?[eE][-+]?[0-9]+$"),
-        list("-+0123456789"))
-    return _Loader
-
-
-_YAML_LOADER = _yaml12_float_loader()
-
-
-def yaml_load(text):
-    """``yaml.safe_load`` that reads ``1e-5`` as a number, as YAML 1.2 and every SPH/DEM user does
-    (PyYAML follows YAML 1.1, whose floats need a '.': it read ``dt: 1e-5`` as the text '1e-5',
-    which the schema then refused as "not a number")."""
-    import yaml
-    return yaml.load(text, Loader=_YAML_LOADER)
 
 
 def load(path) -> dict:
