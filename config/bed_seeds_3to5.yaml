@@ -1,6 +1,8 @@
 # More random beds (bed.seed 3, 4, 5) for tests 1 and 2 at 60 T, the two tests that meet goal 7
 # (Zs,m within +-15 % of Xie) on seeds 1 and 2: whether they meet it on every bed, and the
 # bed-to-bed spread from more than one pair (docs/results.md § More beds for tests 1 and 2).
+# Result (2026-12-25, znver3 host): test 2 within +-15 % on all five beds (mean +6.4 %), test 1 on
+# two of five (beds 3-5 +15.1, +22.8, +15.4 %; mean +11.7 %).
 # Same sets as config/kn16.yaml and config/bed_thickness.yaml with other seeds. Use with those files:
 #   snakemake results/analysis/xie1/kn16_seed3/metrics.json --profile profiles/default \
 #     --configfile config/paper.yaml config/kn16.yaml config/height_calibration.yaml \
