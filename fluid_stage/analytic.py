@@ -237,7 +237,7 @@ def load_cases(path=None, extra: dict | None = None) -> dict:
     path = Path(path) if path is not None else DEFAULT_CASES_PATH
     if not path.exists():
         raise AnalyticConfigError(f"cases file {path}: does not exist (give --cases PATH)")
-    from .config_file import yaml_load
+    from field_contract.yaml12 import yaml_load
     with open(path) as f:
         doc = yaml_load(f.read()) or {}
     if not isinstance(doc, dict) or not isinstance(doc.get("cases", {}), dict):

@@ -783,8 +783,8 @@ def is_flume_invocation(argv) -> bool:
             argv[i + 1] if a == "--config" and i + 1 < len(argv) else None)
         if path:
             try:
-                import yaml
-                doc = yaml.safe_load(Path(path).read_text())
+                from field_contract.yaml12 import yaml_load
+                doc = yaml_load(Path(path).read_text())
                 return isinstance(doc, dict) and "flume" in doc
             except Exception:
                 return False

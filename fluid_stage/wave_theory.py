@@ -699,14 +699,14 @@ def _main(argv=None) -> int:
     import json
     from pathlib import Path
 
-    import yaml
+    from field_contract.yaml12 import yaml_load
     ap = argparse.ArgumentParser(prog="python -m fluid_stage.wave_theory",
                                  description="linear-theory numbers of the wave cases (JSON)")
     ap.add_argument("--cases", default=str(Path(__file__).resolve().parents[1] / "config" / "cases.yaml"))
     ap.add_argument("names", nargs="*", help="case names (default: all)")
     args = ap.parse_args(argv)
     with open(args.cases) as f:
-        cases = (yaml.safe_load(f) or {}).get("cases", {})
+        cases = (yaml_load(f.read()) or {}).get("cases", {})
     names = args.names or sorted(cases)
     unknown = [n for n in names if n not in cases]
     if unknown:
