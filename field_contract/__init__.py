@@ -95,7 +95,72 @@ def environment() -> dict:
     env = {"python": platform.python_version(), "machine": platform.machine(),
            "numpy": np.__version__, "numba": numba.__version__,
            "llvmlite": llvmlite.__version__, "host_cpu": llvm.get_host_cpu_name()}
+    env.update(codegen_target())
     return env
+
+
+def codegen_target() -> dict:
+    """The target numba's LLVM compiles the solvers for, which is what decides the bits (not the
+    host as such): ``codegen_cpu`` (``NUMBA_CPU_NAME`` or the host's name) and ``codegen_features``
+    (the enabled ``+`` features passed to LLVM: ``NUMBA_CPU_FEATURES`` if set, else the host's;
+    an empty string means the named CPU's own default set).
+
+    Setting both variables to a target every host can run (e.g. ``NUMBA_CPU_NAME=x86-64-v3
+    NUMBA_CPU_FEATURES=""``: AVX2 and FMA, no AVX-512) makes numba emit the same instructions on
+    an AVX2 and an AVX-512 host; ``codegen_pinned`` records that a target was named."""
+    import llvmlite.binding as llvm
+    from numba.core import config as nb_config
+    feats = (nb_config.CPU_FEATURES if nb_config.CPU_FEATURES is not None
+             else llvm.get_host_cpu_features().flatten())
+    enabled = ",".join(f for f in feats.split(",") if f.startswith("+"))
+    return {"codegen_cpu": nb_config.CPU_NAME or llvm.get_host_cpu_name(),
+            "codegen_features": enabled,
+            "codegen_pinned": nb_config.CPU_NAME is not None or nb_config.CPU_FEATURES is not None}
+
+
+# The x86-64 micro-architecture levels (x86-64 psABI) a run may pin numba's target to, with the
+# LLVM features each needs of the host: a pinned level compiles the same instructions on every
+# host that has them, e.g. x86-64-v3 (AVX2 + FMA) on an AVX2 and on an AVX-512 machine.
+CODEGEN_LEVELS = {
+    "x86-64-v2": ("cx16", "sahf", "popcnt", "sse3", "sse4.1", "sse4.2", "ssse3"),
+}
+CODEGEN_LEVELS["x86-64-v3"] = CODEGEN_LEVELS["x86-64-v2"] + (
+    "avx", "avx2", "bmi", "bmi2", "f16c", "fma", "lzcnt", "movbe", "xsave")
+CODEGEN_LEVELS["x86-64-v4"] = CODEGEN_LEVELS["x86-64-v3"] + (
+    "avx512f", "avx512bw", "avx512cd", "avx512dq", "avx512vl")
+
+
+def codegen_pin_env(level: str | None, host_features: str | None = None,
+                    machine: str | None = None) -> dict:
+    """The environment that pins numba's compile target to ``level`` (workflow key
+    ``codegen_cpu``): ``NUMBA_CPU_NAME=<level>`` and an empty ``NUMBA_CPU_FEATURES`` (the level's
+    own feature set, not the host's); ``{}`` for ``None`` (compile for the host).
+
+    Refuses, before any job runs, a level that is not one of :data:`CODEGEN_LEVELS` or that this
+    host cannot execute (naming the missing features). ``host_features`` is LLVM's feature string
+    (``+avx2,-avx512f,...``) and ``machine`` ``platform.machine()``; both default to this host's."""
+    if level is None:
+        return {}
+    allowed = ", ".join(sorted(CODEGEN_LEVELS)) + " or null (the host's own CPU)"
+    if level not in CODEGEN_LEVELS:
+        raise ValueError(f"config key codegen_cpu: {level!r} is not a pinnable target; allowed: {allowed}")
+    if machine is None:
+        import platform
+        machine = platform.machine()
+    if machine not in ("x86_64", "AMD64"):
+        raise ValueError(f"config key codegen_cpu: {level!r} is an x86-64 level and this host is "
+                         f"{machine}; allowed here: null (the host's own CPU)")
+    if host_features is None:
+        import llvmlite.binding as llvm
+        host_features = llvm.get_host_cpu_features().flatten()
+    have = {f[1:] for f in host_features.split(",") if f.startswith("+")}
+    missing = [f for f in CODEGEN_LEVELS[level] if f not in have]
+    if missing:
+        ok = [lv for lv in sorted(CODEGEN_LEVELS) if all(f in have for f in CODEGEN_LEVELS[lv])]
+        raise ValueError(f"config key codegen_cpu: {level!r} needs CPU features this host lacks "
+                         f"({', '.join(missing)}); allowed on this host: "
+                         f"{', '.join(ok) or 'none of the levels'} or null")
+    return {"NUMBA_CPU_NAME": level, "NUMBA_CPU_FEATURES": ""}
 
 
 def provenance_attrs(stage: str, config: dict, inputs: dict | None = None) -> dict:

@@ -5,6 +5,7 @@ import sys
 from sediment_stage.config import ConfigError as SedimentConfigError
 from sediment_stage.config import canonical as SEDIMENT_CANONICAL
 from sediment_stage.config import validate as SEDIMENT_DEFAULTS
+from field_contract import codegen_pin_env
 from fluid_stage import wave_theory
 
 
@@ -28,6 +29,17 @@ except (ConfigError, SedimentConfigError) as e:
 FLUID = config["fluid"]
 SED = config["sediment"]
 THREADS = config["threads"]
+# codegen_cpu: the target numba compiles the solvers for (field_contract.codegen_pin_env). null
+# compiles for the host, whose vector width can change the bits of a run (fastmath reassociation,
+# a chaotic flow and granular bed); a pinned level gives every host that can run it the same
+# instructions. A pinned level goes into the solver rules' params (changing it reruns them) and
+# into their environment; provenance records the target either way (environment_json.codegen_cpu).
+try:
+    CODEGEN_ENV = codegen_pin_env(config.get("codegen_cpu"))
+except ValueError as e:
+    _fail(str(e))
+CODEGEN_PARAMS = {"codegen": config["codegen_cpu"]} if CODEGEN_ENV else {}
+CODEGEN_SH = "".join(f"{k}={v} " for k, v in CODEGEN_ENV.items())   # shell prefix, "" if not pinned
 FLUID_SRC = source_hash("fluid_stage", "field_contract")
 # The fluid and closure rules hash only the modules their command runs (module_closure): the
 # flume (or the analytic source) and what it imports, in fluid_stage/ and field_contract/. The CLI's
@@ -311,13 +323,14 @@ if FLUID["source"] != "file":
             cfg=lambda w: fluid_stage_config(w.case),
             src=FLUID_RUN_SRC,
             cmd="analytic" if FLUID["source"] == "analytic" else "run",
+            **CODEGEN_PARAMS,
         log:
             "logs/fluid/{case}.log",
         benchmark:
             "benchmarks_out/fluid/{case}.tsv"
         threads: THREADS["fluid"]
         shell:
-            "{PY} -m fluid_stage {params.cmd} --config {input.cfg} --case {wildcards.case} "
+            "{CODEGEN_SH}{PY} -m fluid_stage {params.cmd} --config {input.cfg} --case {wildcards.case} "
             "--out {output} --threads {threads} 2> {log}"
 
 
@@ -350,6 +363,7 @@ rule bed:
         # sums in a thread-count-dependent order, and the settling amplifies that round-off
         # into another packing, so the bed is a function of its config alone
         threads=THREADS["bed"],
+        **CODEGEN_PARAMS,
     log:
         "logs/bed/{bed}.log",
     benchmark:
@@ -358,7 +372,7 @@ rule bed:
     resources:
         cpus_per_task=THREADS["bed"],     # a cluster allocates what the job will use
     shell:
-        "{PY} -m sediment_stage bed --config {input.cfg} --out {output} "
+        "{CODEGEN_SH}{PY} -m sediment_stage bed --config {input.cfg} --out {output} "
         "--threads {params.threads} 2> {log}"
 
 
@@ -378,6 +392,7 @@ rule sediment:
         threads=THREADS["sediment"],      # the configured count (see rule bed)
         extend_flag=lambda w: (f"--extend-from results/sediment/{w.case}/{extension_base(w.sed)}.nc"
                           if extension_base(w.sed) else ""),
+        **CODEGEN_PARAMS,
     log:
         "logs/sediment/{case}/{sed}.log",
     benchmark:
@@ -388,7 +403,7 @@ rule sediment:
     shell:
         # --resume-auto: a killed job restarts from its last checkpoint (every
         # output.checkpoint_interval wall seconds) if configuration and inputs are the same
-        "{PY} -m sediment_stage run --config {input.cfg} --fluid {input.fluid} --bed {input.bed} "
+        "{CODEGEN_SH}{PY} -m sediment_stage run --config {input.cfg} --fluid {input.fluid} --bed {input.bed} "
         "--out {output} --threads {params.threads} --resume-auto {params.extend_flag} 2> {log}"
 
 
@@ -459,11 +474,12 @@ rule dambreak:
     params:
         dp=config["demo_dambreak"],
         src=FLUID_SRC,
+        **CODEGEN_PARAMS,
     log:
         "logs/dambreak.log",
     benchmark:
         "benchmarks_out/dambreak.tsv"
     threads: THREADS["fluid"]
     shell:
-        "{PY} -m fluid_stage validate --what dambreak --dp {params.dp} --out results/dambreak "
+        "{CODEGEN_SH}{PY} -m fluid_stage validate --what dambreak --dp {params.dp} --out results/dambreak "
         "--threads {threads} 2> {log}"

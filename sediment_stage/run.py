@@ -4,9 +4,10 @@ The time loop returns to Python only at fluid-frame boundaries, diagnostics/snap
 for progress: all DEM substeps between two fluid frames run in one compiled ``advance`` call.
 Checkpoints (``<out>.checkpoint.npz``, written atomically next to ``<out>.part``) hold the full
 state (positions, both velocity buffers, Verlet table with the tangential springs, bed surface,
-diagnostics accumulators, step counter) and two hashes: of the run's configuration and of its
-inputs' provenance (the fluid and bed files). ``--resume`` continues from it and gives the result of
-an uninterrupted run; a checkpoint whose hashes differ is refused. ``--resume-auto`` (what the
+diagnostics accumulators, step counter), two hashes (of the run's configuration and of its inputs'
+provenance: the fluid and bed files) and the compile target (the CPU name and features numba
+compiled for). ``--resume`` continues from it and gives the result of an uninterrupted run; a
+checkpoint whose hashes or target differ is refused. ``--resume-auto`` (what the
 workflow's sediment rule passes, so a killed 60 T job restarts from its last checkpoint) resumes
 from a matching checkpoint and otherwise discards the stale one with a warning saying why and
 starts from the beginning.
@@ -33,7 +34,7 @@ from pathlib import Path
 
 import numpy as np
 
-from field_contract import read_provenance
+from field_contract import codegen_target, read_provenance
 
 from . import bed as bedmod
 from . import config as cfgmod
@@ -305,6 +306,29 @@ def _inputs_hash(fluid_path, bed_path):
     return hashlib.sha256(json.dumps(prov, sort_keys=True, default=str).encode()).hexdigest()[:16]
 
 
+def _codegen_json():
+    """The compile target of this process's solver code (``field_contract.codegen_target``: CPU
+    name and enabled features, not whether it was pinned). A checkpoint continues bit for bit
+    only under the same target: another vector width reorders the fastmath sums, and the grain
+    contacts amplify a last-bit difference to a new trajectory within one snapshot interval
+    (docs/results.md § Which bits decide a test-1 record)."""
+    t = codegen_target()
+    return json.dumps({"cpu": t["codegen_cpu"], "features": t["codegen_features"]}, sort_keys=True)
+
+
+def _codegen_difference(recorded):
+    """'' when the recorded target (JSON from :func:`_codegen_json`) is this process's, else a
+    phrase naming both CPU names (and that the features differ, when the names agree)."""
+    mine = json.loads(_codegen_json())
+    theirs = json.loads(str(recorded))
+    if theirs == mine:
+        return ""
+    what = f"{theirs['cpu']} -> {mine['cpu']}"
+    if theirs["cpu"] == mine["cpu"]:
+        what += ", other CPU features"
+    return f"another compile target ({what})"
+
+
 def _checkpoint_mismatch(st, chash, ihash, cfg, part, fluid_path, bed_path):
     """Why a checkpoint cannot be resumed (a phrase naming what differs), or '' when it can.
 
@@ -320,6 +344,10 @@ def _checkpoint_mismatch(st, chash, ihash, cfg, part, fluid_path, bed_path):
         return "inputs it does not record (an older checkpoint)"
     if str(st["inputs_hash"]) != ihash:
         return "other fluid or bed files" + _inputs_difference(part, fluid_path, bed_path)
+    if "codegen" not in st:
+        return "a compile target it does not record (an older checkpoint)"
+    if _codegen_difference(st["codegen"]):
+        return _codegen_difference(st["codegen"])
     import netCDF4
     with netCDF4.Dataset(part) as ds:
         created = str(ds.getncattr("created")) if "created" in ds.ncattrs() else None
@@ -337,7 +365,7 @@ def _write_checkpoint(path, s, k_snap, k_diag, chash, ihash, cfg, **extra):
     st = s.state_dict()
     tmp = path.with_name(path.name + ".tmp.npz")
     np.savez(tmp, k_snap=k_snap, k_diag=k_diag, config_hash=chash, inputs_hash=ihash,
-             config_json=_config_json(cfg), **extra,
+             config_json=_config_json(cfg), codegen=_codegen_json(), **extra,
              **st)
     os.replace(tmp, path)
 
@@ -432,6 +460,13 @@ def _extension_base(old, out, cfg, ihash, n_total, snap_every, fluid_path, bed_p
                           f"steps, this run every {snap_every}, so the extension would not equal "
                           f"one uninterrupted run; allowed: the same output.snapshot_interval and "
                           f"contact.dt")
+    # another compile target (the run moved to another host): the extension is a valid
+    # continuation of the physics but not the bits of one uninterrupted run on either target
+    cg = (_codegen_difference(st["codegen"]) if "codegen" in st
+          else "a compile target its restart does not record (an older run)")
+    if cg:
+        log.warning("--extend-from %s: it was made with %s; the extension continues its state, "
+                    "but the result is not bit for bit one uninterrupted run", old, cg)
     if int(st["freeze"]):
         raise ConfigError(f"--extend-from {old}: runs with the freeze shortcut cannot be extended "
                           f"exactly (its update at the last step is skipped); allowed: "

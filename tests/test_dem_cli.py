@@ -153,6 +153,31 @@ def test_resume_refuses_a_checkpoint_of_other_inputs_and_auto_starts_over(files,
         assert np.allclose(a["x"][:], b["x"][:], rtol=1e-6, atol=1e-12)
 
 
+def test_resume_refuses_a_checkpoint_of_another_compile_target(files, tmp_path, monkeypatch,
+                                                              caplog):
+    """A checkpoint continues bit for bit only under the compile target that wrote it (another
+    vector width reorders the fastmath sums and the contacts amplify it: docs/results.md § Which
+    bits decide a test-1 record), so one written on another host (simulated: the recorded target
+    says AVX-512) is refused by --resume, naming both CPUs, and discarded by --resume-auto."""
+    cfg = config.validate(RUN)
+    out = tmp_path / "res.nc"
+    _kill_after_checkpoint(files, cfg, out, monkeypatch)
+    ck = tmp_path / "res.nc.checkpoint.npz"
+    st = dict(np.load(ck, allow_pickle=False))
+    mine = json.loads(str(st["codegen"]))
+    from field_contract import codegen_target
+    assert mine["cpu"] == codegen_target()["codegen_cpu"]
+    st["codegen"] = json.dumps({"cpu": "znver4", "features": "+avx2,+avx512f,+fma"})
+    np.savez(ck, **st)
+    with pytest.raises(ConfigError, match=rf"another compile target \(znver4 -> {mine['cpu']}"):
+        runmod.run(cfg, files / "fluid.nc", files / "bed.nc", out, resume=True)
+    assert ck.exists()                                             # refused: nothing touched
+    caplog.set_level("WARNING", logger="sediment_stage")
+    runmod.run(cfg, files / "fluid.nc", files / "bed.nc", out, resume="auto")
+    assert "discarding checkpoint" in caplog.text and "another compile target" in caplog.text
+    assert out.exists() and not ck.exists()
+
+
 def test_resume_refuses_a_field_rewritten_by_another_post_processing_step(files, tmp_path,
                                                                          monkeypatch):
     """The streaming closure (and the field swaps) copy the raw field file, attributes and all,
@@ -268,6 +293,26 @@ def test_extension_equals_one_uninterrupted_longer_run(files, tmp_path):
     assert not (tmp_path / "long.nc.part").exists()
     with netCDF4.Dataset(short) as s0:              # the run it extends is left as it was
         assert s0["time"].shape[0] == 6
+
+
+def test_extension_across_compile_targets_warns_and_continues(files, tmp_path, caplog):
+    """A restart made under another compile target (simulated: its record says znver4, AVX-512)
+    is still a valid state to continue, so --extend-from goes on, but it says in the log that the
+    result is not the bits of one uninterrupted run; with its own target it says nothing."""
+    f, b = files / "fluid.nc", files / "bed.nc"
+    short = tmp_path / "short.nc"
+    runmod.run(_with_duration(0.02), f, b, short)
+    caplog.set_level("WARNING", logger="sediment_stage")
+    runmod.run(_with_duration(0.04), f, b, tmp_path / "same.nc", extend_from=short)
+    assert "compile target" not in caplog.text
+    rs = tmp_path / "short.nc.restart.npz"
+    st = dict(np.load(rs, allow_pickle=False))
+    st["codegen"] = json.dumps({"cpu": "znver4", "features": "+avx2,+avx512f,+fma"})
+    np.savez(rs, **st)
+    runmod.run(_with_duration(0.04), f, b, tmp_path / "other.nc", extend_from=short)
+    assert "another compile target (znver4 -> " in caplog.text
+    assert "not bit for bit one uninterrupted run" in caplog.text
+    assert (tmp_path / "other.nc").exists()
 
 
 def test_extension_of_a_run_that_ends_between_snapshots(files, tmp_path):

@@ -1,4 +1,6 @@
 """The fluid-field file contract (DESIGN §4): writer is atomic, checker catches defects."""
+import os
+
 import numpy as np
 import pytest
 
@@ -84,6 +86,44 @@ def test_provenance_records_the_environment_and_downstream_records_carry_it(tmp_
     _write(p, **{k: v for k, v in a.items() if k != "Conventions"})
     rec = read_provenance(p)
     assert json.loads(rec["environment_json"]) == env and rec["stage"] == "test"
+
+
+def test_provenance_records_the_compile_target_and_a_pin(tmp_path):
+    """What decides the bits is the target numba compiles for: the host's CPU unless
+    NUMBA_CPU_NAME / NUMBA_CPU_FEATURES name one (the workflow's codegen_cpu sets both)."""
+    import json
+    import subprocess
+    import sys
+    code = ("import json; from field_contract import environment; "
+            "e = environment(); print(json.dumps({k: e[k] for k in e if k.startswith('codegen')}))")
+    env = {k: v for k, v in os.environ.items() if not k.startswith("NUMBA_CPU")}
+    host = json.loads(subprocess.run([sys.executable, "-c", code], env=env, check=True,
+                                     capture_output=True, text=True).stdout)
+    import llvmlite.binding as llvm
+    assert host["codegen_cpu"] == llvm.get_host_cpu_name() and not host["codegen_pinned"]
+    assert host["codegen_features"] and all(f.startswith("+") for f in host["codegen_features"].split(","))
+    env.update(NUMBA_CPU_NAME="x86-64-v3", NUMBA_CPU_FEATURES="")
+    pinned = json.loads(subprocess.run([sys.executable, "-c", code], env=env, check=True,
+                                       capture_output=True, text=True).stdout)
+    assert pinned == {"codegen_cpu": "x86-64-v3", "codegen_features": "", "codegen_pinned": True}
+
+
+def test_codegen_pin_env_refuses_what_the_host_cannot_run():
+    from field_contract import CODEGEN_LEVELS, codegen_pin_env
+    avx2 = "+" + ",+".join(CODEGEN_LEVELS["x86-64-v3"]) + ",-avx512f,-avx512bw"
+    assert codegen_pin_env(None) == {}
+    assert codegen_pin_env("x86-64-v3", avx2, "x86_64") == {"NUMBA_CPU_NAME": "x86-64-v3",
+                                                            "NUMBA_CPU_FEATURES": ""}
+    with pytest.raises(ValueError, match=r"config key codegen_cpu: 'x86-64-v4' needs CPU features "
+                                         r"this host lacks \(avx512f, avx512bw, avx512cd, "
+                                         r"avx512dq, avx512vl\); allowed on this host: "
+                                         r"x86-64-v2, x86-64-v3 or null"):
+        codegen_pin_env("x86-64-v4", avx2, "x86_64")
+    with pytest.raises(ValueError, match=r"'znver4' is not a pinnable target; allowed: "
+                                         r"x86-64-v2, x86-64-v3, x86-64-v4 or null"):
+        codegen_pin_env("znver4", avx2, "x86_64")
+    with pytest.raises(ValueError, match=r"'x86-64-v3' is an x86-64 level and this host is aarch64"):
+        codegen_pin_env("x86-64-v3", avx2, "aarch64")
 
 
 @pytest.mark.parametrize("name, units, match", [

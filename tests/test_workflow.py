@@ -175,6 +175,24 @@ def test_tiny_end_to_end_and_sediment_change_does_not_rerun_fluid(workdir):
     assert "fluid" not in counts, counts
     assert counts.get("sediment") == 3, counts
 
+    # every file records the compile target of the code that wrote it (field_contract.environment)
+    from field_contract import codegen_target
+    for role in ("fluid", "bed", "sediment"):
+        env = json.loads(metrics["inputs"][role]["environment_json"])
+        assert env["codegen_cpu"] == codegen_target()["codegen_cpu"], (role, env)
+    # a pinned compile target (codegen_cpu) reruns the solver rules, in its environment; x86-64-v2
+    # runs on every x86-64 host this suite meets (v3, AVX2, is what a pinned paper run would use)
+    if codegen_target()["codegen_cpu"] and os.uname().machine == "x86_64":
+        pin = json.loads(json.dumps(TINY))
+        pin["codegen_cpu"] = "x86-64-v2"
+        r = _snakemake(workdir, "-n", "-p", "--configfile", _write_cfg(workdir, pin, "pin.yaml"))
+        counts = _job_counts(r.stdout)
+        assert all(counts.get(rule) == 1 for rule in ("fluid", "bed", "sediment", "dambreak")), counts
+        cmds = [ln for ln in (r.stdout + r.stderr).splitlines() if " -m fluid_stage " in ln
+                or " -m sediment_stage " in ln]
+        assert len(cmds) == 4, cmds
+        assert all("NUMBA_CPU_NAME=x86-64-v2 NUMBA_CPU_FEATURES= " in c for c in cmds), cmds
+
     # a fluid parameter reruns the fluid and everything downstream
     fl = json.loads(json.dumps(TINY))
     fl["fluid"]["analytic"]["frames_per_period"] = 25
@@ -245,6 +263,14 @@ def test_schema_violation_is_refused(workdir):
     assert len(out.splitlines()) < 15, out
     _bad(workdir, {"analysis.animation": True},
          r"config key analysis: Additional properties are not allowed \('animation' was unexpected\)")
+
+
+def test_bad_codegen_cpu_is_refused(workdir):
+    # a host CPU name would pin nothing portable; the levels a host lacks are refused by
+    # field_contract.codegen_pin_env (tests/test_field_contract.py, with a stand-in host)
+    _bad(workdir, {"codegen_cpu": "znver4"},
+         r"config key codegen_cpu: 'znver4' is not one of \[None, 'x86-64-v2', 'x86-64-v3', "
+         r"'x86-64-v4'\]")
 
 
 def test_bad_analysis_option_is_refused_at_parse_time(workdir):
