@@ -52,9 +52,11 @@ COLUMNS = ["run", "case", "T", "H", "h", "L", "kh", "h_over_L", "Zs_m", "Zs_m_ov
            "duration_periods", "free_thickness", "floor_clearance_final_diameters",
            "flank_steepest_wall", "flank_steepest_sea",
            "node_excursion", "S_eq_over_A", "measured_Zs_m_over_A",
-           "bed_seed", "setup", "sediment_git_commit", "checks_passed", "checks_failed"]
+           "bed_seed", "setup", "sediment_git_commit", "fluid_file_created", "fluid_compile_target",
+           "checks_passed", "checks_failed"]
 
 ENSEMBLE_COLUMNS = ["setup", "case", "duration_periods", "n_beds", "bed_seeds", "runs", "git_commits",
+                    "n_fluid_files", "fluid_compile_targets",
                     "Zs_m_mean", "Zs_m_std", "Zs_m_min", "Zs_m_max", "Zs_m_over_H_mean",
                     "measured_Zs_m", "error_of_mean_vs_measured", "error_min_vs_measured",
                     "error_max_vs_measured", "mean_within_15pct", "every_bed_within_15pct"]
@@ -136,6 +138,23 @@ def setup_of(m):
     return digest, seed
 
 
+def fluid_realisation_of(m):
+    """Which SPH field file drove a run: its creation stamp (``fluid_file_created``, the raw file's,
+    which the streaming closure keeps) and the target numba compiled the fluid solver for
+    (``fluid_compile_target``: ``codegen_cpu`` of its environment, or ``host_cpu`` for files made
+    before that was recorded). One setup made again on another target is another realisation of
+    the flow (docs/results.md § Which bits decide a test-1 record), so an ensemble says over how
+    many field files its beds spread."""
+    fl = (m.get("inputs") or {}).get("fluid") or {}
+    env = fl.get("environment_json")
+    try:
+        env = json.loads(env) if isinstance(env, str) else (env or {})
+    except ValueError:
+        env = {}
+    return dict(fluid_file_created=fl.get("created"),
+                fluid_compile_target=env.get("codegen_cpu") or env.get("host_cpu"))
+
+
 def row_of(m):
     w, b, f, t = m["wave"], m.get("bed") or {}, m.get("fluid") or {}, m.get("transport") or {}
     pl = b.get("power_law") or {}
@@ -168,6 +187,7 @@ def row_of(m):
         suspended_ratio_L8=t.get("suspended_ratio_cycle_mean"), duration_periods=b.get("duration_periods"),
         bed_seed=seed, setup=setup or "",
         sediment_git_commit=((m.get("inputs") or {}).get("sediment") or {}).get("git_commit"),
+        **fluid_realisation_of(m),
         checks_passed=";".join(k for k, v in ck.items() if v is True),
         checks_failed=";".join(k for k, v in ck.items() if v is False),
     )
@@ -230,7 +250,9 @@ def ensembles(rows):
     """One row per setup (:func:`setup_of`): the Zs,m of its bed realisations, their mean, sample
     standard deviation (n − 1; None for one bed) and range, and the errors against Xie's measured
     depth with the ±15 % verdict for the mean and for every bed. A setup whose bed seed repeats
-    holds a duplicate run and is listed with ``n_beds`` counting distinct seeds."""
+    holds a duplicate run and is listed with ``n_beds`` counting distinct seeds; ``n_fluid_files``
+    and ``fluid_compile_targets`` say how many SPH field files (:func:`fluid_realisation_of`) and
+    which compile targets the runs were driven by."""
     out = []
     for setup, rs in _groups(rows).items():
         zs = np.array([r["Zs_m"] for r in rs if r.get("Zs_m") is not None], float)
@@ -244,6 +266,8 @@ def ensembles(rows):
             duration_periods=rs[0].get("duration_periods"), n_beds=len(set(seeds)),
             bed_seeds=";".join(str(x) for x in seeds), runs=";".join(r["run"] for r in rs),
             git_commits=";".join(sorted({str(r.get("sediment_git_commit"))[:7] for r in rs})),
+            n_fluid_files=len({r.get("fluid_file_created") for r in rs}),
+            fluid_compile_targets=";".join(sorted({str(r.get("fluid_compile_target")) for r in rs})),
             Zs_m_mean=mean, Zs_m_std=float(zs.std(ddof=1)) if zs.size > 1 else None,
             Zs_m_min=float(zs.min()) if zs.size else None, Zs_m_max=float(zs.max()) if zs.size else None,
             Zs_m_over_H_mean=mean / rs[0]["H"] if mean is not None else None, measured_Zs_m=meas,

@@ -249,10 +249,14 @@ def test_kh_trend_fit_recovers_a_known_law_and_its_uncertainty():
     assert t["Zs_m_over_H"]["180T"]["a"] == pytest.approx(0.9, rel=1e-12)
 
 
-def _realisation(m, run, seed, zs, friction=0.55):
+def _realisation(m, run, seed, zs, friction=0.55, field=None):
     """A copy of one run's metrics.json as another bed realisation: its own bed seed, sediment
-    friction and Zs,m (the provenance records the settings: analysis.table.setup_of)."""
+    friction and Zs,m (the provenance records the settings: analysis.table.setup_of); ``field``
+    (created, host_cpu): the fluid file made again elsewhere, the same settings."""
     inputs = dict(m["inputs"])
+    if field:
+        inputs["fluid"] = dict(inputs["fluid"], created=field[0],
+                               environment_json=json.dumps({"host_cpu": field[1]}))
     inputs["bed"] = dict(inputs.get("bed") or {}, config_json=json.dumps(
         {"bed": {"seed": seed, "thickness": 0.04, "x0": 0.0}, "grain": {"diameter": 0.004}}))
     inputs["sediment"] = dict(inputs.get("sediment") or {}, git_commit="abcdef0123",
@@ -268,7 +272,8 @@ def test_bed_realisations_of_one_setup_are_one_ensemble(case_run, tmp_path, caps
     realisations of one setup (the same seed twice included)."""
     out, m, _ = case_run
     zs = {1: 0.011, 2: 0.013, 3: 0.0145}                 # errors −15.4 %, 0, +11.5 %
-    runs = [_realisation(m, f"xie1/s{s}", s, z) for s, z in zs.items()]
+    runs = [_realisation(m, f"xie1/s{s}", s, z, field=("2026-12-25T02:14:14+00:00", "znver3")
+                         if s == 3 else None) for s, z in zs.items()]
     runs.append(_realisation(m, "xie1/mu03", 1, 0.02, friction=0.3))
     runs.append(_realisation(m, "xie1/s1_again", 1, 0.012))
     paths = []
@@ -289,6 +294,10 @@ def test_bed_realisations_of_one_setup_are_one_ensemble(case_run, tmp_path, caps
     assert [e["n_beds"] for e in ens] == ["3", "1"]
     assert ens[0]["runs"] == "xie1/s1;xie1/s2;xie1/s3" and ens[0]["bed_seeds"] == "1;2;3"
     assert ens[0]["git_commits"] == "abcdef0"
+    # bed 3 was driven by a field made again on another host: the same setup, a second field file
+    host = json.loads(m["inputs"]["fluid"]["environment_json"])
+    assert ens[0]["n_fluid_files"] == "2" and ens[1]["n_fluid_files"] == "1"
+    assert ens[0]["fluid_compile_targets"] == ";".join(sorted({host["codegen_cpu"], "znver3"}))
     v = np.array(list(zs.values()))
     assert float(ens[0]["Zs_m_mean"]) == pytest.approx(v.mean(), rel=1e-5)
     assert float(ens[0]["Zs_m_std"]) == pytest.approx(v.std(ddof=1), rel=1e-5)
