@@ -96,6 +96,8 @@ def environment() -> dict:
            "numpy": np.__version__, "numba": numba.__version__,
            "llvmlite": llvmlite.__version__, "host_cpu": llvm.get_host_cpu_name()}
     env.update(codegen_target())
+    targets, have = _numpy_simd()
+    env["numpy_simd"] = ",".join(t for t in targets if have.get(t))
     return env
 
 
@@ -134,7 +136,9 @@ def codegen_pin_env(level: str | None, host_features: str | None = None,
                     machine: str | None = None) -> dict:
     """The environment that pins numba's compile target to ``level`` (workflow key
     ``codegen_cpu``): ``NUMBA_CPU_NAME=<level>`` and an empty ``NUMBA_CPU_FEATURES`` (the level's
-    own feature set, not the host's); ``{}`` for ``None`` (compile for the host).
+    own feature set, not the host's), and numpy's SIMD dispatch above the level switched off
+    (``NPY_DISABLE_CPU_FEATURES``, :func:`numpy_dispatch_above`); ``{}`` for ``None`` (compile
+    for the host).
 
     Refuses, before any job runs, a level that is not one of :data:`CODEGEN_LEVELS` or that this
     host cannot execute (naming the missing features). ``host_features`` is LLVM's feature string
@@ -160,7 +164,33 @@ def codegen_pin_env(level: str | None, host_features: str | None = None,
         raise ValueError(f"config key codegen_cpu: {level!r} needs CPU features this host lacks "
                          f"({', '.join(missing)}); allowed on this host: "
                          f"{', '.join(ok) or 'none of the levels'} or null")
-    return {"NUMBA_CPU_NAME": level, "NUMBA_CPU_FEATURES": ""}
+    return {"NUMBA_CPU_NAME": level, "NUMBA_CPU_FEATURES": "",
+            "NPY_DISABLE_CPU_FEATURES": " ".join(numpy_dispatch_above(level))}
+
+
+# numpy's runtime-dispatched SIMD kernels (np.exp, np.sin, sorts, ...) pick the widest the host
+# has, e.g. AVX-512 ones on znver4, which round differently in the last bit: a pinned level also
+# switches those above it off (NPY_DISABLE_CPU_FEATURES). numpy 2 names its targets by level,
+# numpy 1 by extension; the AVX-512 groups past x86-64-v4's baseline count as above every level.
+_NUMPY_TARGET_LEVEL = {"X86_V2": 2, "X86_V3": 3, "X86_V4": 4,
+                       "SSE3": 2, "SSSE3": 2, "SSE41": 2, "POPCNT": 2, "SSE42": 2,
+                       "AVX": 3, "F16C": 3, "FMA3": 3, "AVX2": 3,
+                       "AVX512F": 4, "AVX512CD": 4, "AVX512_SKX": 4}
+
+
+def _numpy_simd():
+    """(numpy's dispatch targets, the host features numpy sees)."""
+    try:
+        from numpy._core import _multiarray_umath as mu
+    except ImportError:                       # numpy 1
+        from numpy.core import _multiarray_umath as mu
+    return list(mu.__cpu_dispatch__), dict(mu.__cpu_features__)
+
+
+def numpy_dispatch_above(level: str) -> list:
+    """numpy's dispatch targets that need more than x86-64 ``level`` (disabled under a pin)."""
+    lv = int(level.rsplit("v", 1)[1])
+    return [t for t in _numpy_simd()[0] if _NUMPY_TARGET_LEVEL.get(t, 5) > lv]
 
 
 def provenance_attrs(stage: str, config: dict, inputs: dict | None = None) -> dict:

@@ -1,5 +1,6 @@
 # Parse-time set-up (cases, sediment sets, beds; every stage section validated) and the rules.
 import re
+import shlex
 import sys
 
 from sediment_stage.config import ConfigError as SedimentConfigError
@@ -29,17 +30,18 @@ except (ConfigError, SedimentConfigError) as e:
 FLUID = config["fluid"]
 SED = config["sediment"]
 THREADS = config["threads"]
-# codegen_cpu: the target numba compiles the solvers for (field_contract.codegen_pin_env). null
-# compiles for the host, whose vector width can change the bits of a run (fastmath reassociation,
-# a chaotic flow and granular bed); a pinned level gives every host that can run it the same
-# instructions. A pinned level goes into the solver rules' params (changing it reruns them) and
-# into their environment; provenance records the target either way (environment_json.codegen_cpu).
+# codegen_cpu: the target numba compiles the solvers for, and numpy's SIMD dispatch
+# (field_contract.codegen_pin_env). null compiles for the host, whose vector width can change the
+# bits of a run (fastmath reassociation, a chaotic flow and granular bed); a pinned level gives
+# every host that can run it the same instructions. A pinned level goes into the params of the
+# rules that compute (fluid, closure, bed, sediment, analysis, dam break: changing it reruns them)
+# and into their environment; provenance records the target either way (environment_json).
 try:
     CODEGEN_ENV = codegen_pin_env(config.get("codegen_cpu"))
 except ValueError as e:
     _fail(str(e))
 CODEGEN_PARAMS = {"codegen": config["codegen_cpu"]} if CODEGEN_ENV else {}
-CODEGEN_SH = "".join(f"{k}={v} " for k, v in CODEGEN_ENV.items())   # shell prefix, "" if not pinned
+CODEGEN_SH = "".join(f"{k}={shlex.quote(v)} " for k, v in CODEGEN_ENV.items())   # "" if not pinned
 FLUID_SRC = source_hash("fluid_stage", "field_contract")
 # The fluid and closure rules hash only the modules their command runs (module_closure): the
 # flume (or the analytic source) and what it imports, in fluid_stage/ and field_contract/. The CLI's
@@ -345,10 +347,11 @@ rule streaming_closure:
         cfg=NBS_PARAMS,
         src=CLOSURE_SRC,
         args=" ".join(f"--{k.replace('_', '-')} {v}" for k, v in sorted(NBS_PARAMS.items())),
+        **CODEGEN_PARAMS,
     log:
         "logs/fluid_closed/{case}-lh{nbs}.log",
     shell:
-        "{PY} -m fluid_stage streaming-closure --in {input} --out {output} {params.args} 2> {log}"
+        "{CODEGEN_SH}{PY} -m fluid_stage streaming-closure --in {input} --out {output} {params.args} 2> {log}"
 
 
 rule bed:
@@ -423,10 +426,11 @@ rule analysis_case:
     params:
         src=ANA_SRC,
         out_dir="results/analysis/{case}/{sed}",
+        **CODEGEN_PARAMS,
     log:
         "logs/analysis/{case}/{sed}.log",
     shell:
-        "{PY} -m analysis case --case-json {input.case} --options-json {input.opts} "
+        "{CODEGEN_SH}{PY} -m analysis case --case-json {input.case} --options-json {input.opts} "
         "--fluid {input.fluid} --sediment {input.sediment} --bed {input.bed} "
         "--out-dir {params.out_dir} > {log} 2>&1"
 

@@ -108,12 +108,29 @@ def test_provenance_records_the_compile_target_and_a_pin(tmp_path):
     assert pinned == {"codegen_cpu": "x86-64-v3", "codegen_features": "", "codegen_pinned": True}
 
 
+@pytest.mark.parametrize("dispatch, level, off", [
+    # numpy 2.x names its targets by level; numpy 1.x by extension (the AVX-512 groups past the
+    # v4 baseline, e.g. AVX512_ICL, count as above every level)
+    (["X86_V3", "X86_V4", "AVX512_ICL", "AVX512_SPR"], "x86-64-v3", ["X86_V4", "AVX512_ICL", "AVX512_SPR"]),
+    (["X86_V3", "X86_V4", "AVX512_ICL", "AVX512_SPR"], "x86-64-v2", ["X86_V3", "X86_V4", "AVX512_ICL", "AVX512_SPR"]),
+    (["X86_V3", "X86_V4", "AVX512_ICL", "AVX512_SPR"], "x86-64-v4", ["AVX512_ICL", "AVX512_SPR"]),
+    (["SSE41", "AVX2", "FMA3", "AVX512F", "AVX512_SKX"], "x86-64-v3", ["AVX512F", "AVX512_SKX"]),
+])
+def test_a_pinned_level_switches_off_numpy_dispatch_above_it(monkeypatch, dispatch, level, off):
+    import field_contract
+    monkeypatch.setattr(field_contract, "_numpy_simd", lambda: (dispatch, {}))
+    assert field_contract.numpy_dispatch_above(level) == off
+
+
 def test_codegen_pin_env_refuses_what_the_host_cannot_run():
     from field_contract import CODEGEN_LEVELS, codegen_pin_env
     avx2 = "+" + ",+".join(CODEGEN_LEVELS["x86-64-v3"]) + ",-avx512f,-avx512bw"
     assert codegen_pin_env(None) == {}
-    assert codegen_pin_env("x86-64-v3", avx2, "x86_64") == {"NUMBA_CPU_NAME": "x86-64-v3",
-                                                            "NUMBA_CPU_FEATURES": ""}
+    env = codegen_pin_env("x86-64-v3", avx2, "x86_64")
+    assert (env["NUMBA_CPU_NAME"], env["NUMBA_CPU_FEATURES"]) == ("x86-64-v3", "")
+    # numpy's dispatch above the level is switched off: its AVX-512 kernels round otherwise
+    from field_contract import numpy_dispatch_above
+    assert env["NPY_DISABLE_CPU_FEATURES"].split() == numpy_dispatch_above("x86-64-v3")
     with pytest.raises(ValueError, match=r"config key codegen_cpu: 'x86-64-v4' needs CPU features "
                                          r"this host lacks \(avx512f, avx512bw, avx512cd, "
                                          r"avx512dq, avx512vl\); allowed on this host: "

@@ -187,11 +187,16 @@ def test_tiny_end_to_end_and_sediment_change_does_not_rerun_fluid(workdir):
         pin["codegen_cpu"] = "x86-64-v2"
         r = _snakemake(workdir, "-n", "-p", "--configfile", _write_cfg(workdir, pin, "pin.yaml"))
         counts = _job_counts(r.stdout)
-        assert all(counts.get(rule) == 1 for rule in ("fluid", "bed", "sediment", "dambreak")), counts
+        assert all(counts.get(rule) == 1 for rule in ("fluid", "bed", "sediment", "dambreak",
+                                                       "analysis_case")), counts
         cmds = [ln for ln in (r.stdout + r.stderr).splitlines() if " -m fluid_stage " in ln
-                or " -m sediment_stage " in ln]
-        assert len(cmds) == 4, cmds
-        assert all("NUMBA_CPU_NAME=x86-64-v2 NUMBA_CPU_FEATURES= " in c for c in cmds), cmds
+                or " -m sediment_stage " in ln or " -m analysis case " in ln]
+        assert len(cmds) == 5, cmds
+        from field_contract import numpy_dispatch_above
+        import shlex
+        npy = shlex.quote(" ".join(numpy_dispatch_above("x86-64-v2")))
+        pre = f"NUMBA_CPU_NAME=x86-64-v2 NUMBA_CPU_FEATURES='' NPY_DISABLE_CPU_FEATURES={npy} "
+        assert all(pre in c for c in cmds), (pre, cmds)
 
     # a fluid parameter reruns the fluid and everything downstream
     fl = json.loads(json.dumps(TINY))
