@@ -170,3 +170,38 @@ def test_checker_requires_the_contract_units(tmp_path, name, units, match):
     with pytest.raises(FieldFileError, match=rf"fluid field file {p}: {match}"):
         check_field_file(p)
     assert sorted(f.name for f in tmp_path.iterdir()) == ["f.nc"]
+
+
+def test_compare_finds_the_first_record_that_differs(tmp_path, capsys):
+    """`python -m field_contract.compare`: same bits -> 0; one value changed in record 2 -> 1,
+    naming record 2 and the size of the change; a variable missing -> 2 (cannot compare)."""
+    import json
+    import shutil
+    import netCDF4
+    from field_contract.compare import main
+    a = tmp_path / "a.nc"
+    with netCDF4.Dataset(a, "w") as ds:
+        ds.createDimension("time", 4)
+        ds.createDimension("particle", 3)
+        t = ds.createVariable("time", "f8", ("time",))
+        t[:] = np.arange(4.0)
+        x = ds.createVariable("x", "f4", ("time", "particle"))
+        x[:] = np.arange(12, dtype="f4").reshape(4, 3)
+        x[0, 0] = np.nan                                  # NaN at the same place is the same bits
+        ds.created = "2026-12-25T00:00:00+00:00"
+    b = tmp_path / "b.nc"
+    shutil.copyfile(a, b)
+    with netCDF4.Dataset(b, "a") as ds:
+        ds.created = "2026-12-26T00:00:00+00:00"          # attributes are not compared
+    assert main([str(a), str(b)]) == 0
+    with netCDF4.Dataset(b, "a") as ds:
+        ds["x"][2, 1] = ds["x"][2, 1] + 0.5
+    assert main([str(a), str(b), "--json", str(tmp_path / "c.json")]) == 1
+    assert "x                      differs from record 2 of 4: max |diff| 0.5 there, 0 at the last" \
+        in capsys.readouterr().out
+    rec = json.loads((tmp_path / "c.json").read_text())["variables"]
+    assert rec["time"]["identical"] and rec["x"]["first_differing_index"] == 2
+    with netCDF4.Dataset(b, "a") as ds:
+        ds.createVariable("extra", "f4", ("time",))
+    assert main([str(a), str(b)]) == 2
+    assert main([str(a), str(tmp_path / "none.nc")]) == 2
