@@ -309,8 +309,9 @@ def _inputs_hash(fluid_path, bed_path):
 def _codegen_json():
     """The compile target of this process's solver code (``field_contract.codegen_target``: CPU
     name and enabled features, not whether it was pinned). A checkpoint continues bit for bit
-    only under the same target: another vector width reorders the fastmath sums, and the grain
-    contacts amplify a last-bit difference to a new trajectory within one snapshot interval
+    only under the same target: another one fuses (FMA) or vectorises the fastmath arithmetic
+    otherwise, and the grain contacts amplify a last-bit difference to a new trajectory within
+    one snapshot interval
     (docs/results.md § Which bits decide a test-1 record)."""
     t = codegen_target()
     return json.dumps({"cpu": t["codegen_cpu"], "features": t["codegen_features"]}, sort_keys=True)
@@ -346,8 +347,9 @@ def _checkpoint_mismatch(st, chash, ihash, cfg, part, fluid_path, bed_path):
         return "other fluid or bed files" + _inputs_difference(part, fluid_path, bed_path)
     if "codegen" not in st:
         return "a compile target it does not record (an older checkpoint)"
-    if _codegen_difference(st["codegen"]):
-        return _codegen_difference(st["codegen"])
+    other_target = _codegen_difference(st["codegen"])
+    if other_target:
+        return other_target
     import netCDF4
     with netCDF4.Dataset(part) as ds:
         created = str(ds.getncattr("created")) if "created" in ds.ncattrs() else None
