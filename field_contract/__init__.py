@@ -179,12 +179,17 @@ _NUMPY_TARGET_LEVEL = {"X86_V2": 2, "X86_V3": 3, "X86_V4": 4,
 
 
 def _numpy_simd():
-    """(numpy's dispatch targets, the host features numpy sees)."""
+    """(numpy's dispatch targets, the host features numpy sees); empty where a numpy build does
+    not expose them (a private module: the record and the pin then leave numpy's part out rather
+    than stopping every stage)."""
     try:
         from numpy._core import _multiarray_umath as mu
     except ImportError:                       # numpy 1
-        from numpy.core import _multiarray_umath as mu
-    return list(mu.__cpu_dispatch__), dict(mu.__cpu_features__)
+        try:
+            from numpy.core import _multiarray_umath as mu
+        except ImportError:
+            return [], {}
+    return list(getattr(mu, "__cpu_dispatch__", [])), dict(getattr(mu, "__cpu_features__", {}))
 
 
 def numpy_dispatch_above(level: str) -> list:

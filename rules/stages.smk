@@ -31,8 +31,9 @@ FLUID = config["fluid"]
 SED = config["sediment"]
 THREADS = config["threads"]
 # codegen_cpu: the target numba compiles the solvers for, and numpy's SIMD dispatch
-# (field_contract.codegen_pin_env). null compiles for the host, whose vector width can change the
-# bits of a run (fastmath reassociation, a chaotic flow and granular bed); a pinned level gives
+# (field_contract.codegen_pin_env). null compiles for the host, whose instruction set (FMA,
+# AVX-512) can change the bits of a run (fastmath contraction and reassociation, amplified by a
+# chaotic flow and granular bed); a pinned level gives
 # every host that can run it the same instructions. A pinned level goes into the params of the
 # rules that compute (fluid, closure, bed, sediment, analysis, dam break: changing it reruns them)
 # and into their environment; provenance records the target either way (environment_json).

@@ -24,7 +24,7 @@ properties:
     type: ["null", string]
     enum: [null, x86-64-v2, x86-64-v3, x86-64-v4]
     default: null
-    description: "the CPU target numba compiles the solver rules for: null = this host's CPU (its vector width can change a run's bits: fastmath reassociation in a chaotic flow and bed); an x86-64 level pins it (and switches numpy's SIMD dispatch above the level off), so every host that can run the level executes the same instructions (x86-64-v3 = AVX2 + FMA runs on AVX2 and AVX-512 hosts); refused before any job if this host lacks the level's features; recorded in every file (environment_json.codegen_cpu)"
+    description: "the CPU target numba compiles the solver rules for: null = this host's CPU (its instruction set, FMA and AVX-512, can change a run's bits: fastmath contraction and reassociation in a chaotic flow and bed); an x86-64 level pins it (and switches numpy's SIMD dispatch above the level off), so every host that can run the level executes the same instructions (x86-64-v3 = AVX2 + FMA runs on AVX2 and AVX-512 hosts); refused before any job if this host lacks the level's features; recorded in every file (environment_json.codegen_cpu)"
   threads:
     type: object
     additionalProperties: false
