@@ -10,6 +10,8 @@
 #   snakemake results/analysis/xie2/kn16_bed6cm_seed3/metrics.json --profile profiles/default \
 #     --configfile config/paper.yaml config/kn16.yaml config/height_calibration.yaml \
 #                  config/bed_thickness.yaml config/bed_seeds_3to5.yaml --config 'cases=[xie2]'
+# Tests 3 (6 cm bed, the kn16_bed6cm_seed* sets, config/bed_thickness.yaml) and 4 (7 cm bed, the
+# kn16_bed7cm_seed* sets, config/bed_thickness_xie4.yaml) the same way, for five-bed means of all four.
 sediment:
   sets:
     kn16_seed3:        {contact.dt: 1.8e-5, bed.seed: 3}
@@ -18,3 +20,6 @@ sediment:
     kn16_bed6cm_seed3: {contact.dt: 1.8e-5, bed.thickness: 0.06, bed.seed: 3}
     kn16_bed6cm_seed4: {contact.dt: 1.8e-5, bed.thickness: 0.06, bed.seed: 4}
     kn16_bed6cm_seed5: {contact.dt: 1.8e-5, bed.thickness: 0.06, bed.seed: 5}
+    kn16_bed7cm_seed3: {contact.dt: 1.8e-5, bed.thickness: 0.07, bed.seed: 3}
+    kn16_bed7cm_seed4: {contact.dt: 1.8e-5, bed.thickness: 0.07, bed.seed: 4}
+    kn16_bed7cm_seed5: {contact.dt: 1.8e-5, bed.thickness: 0.07, bed.seed: 5}
