@@ -4,7 +4,7 @@ Commands (inputs and outputs explicit, for Snakemake ``shell:`` rules):
 
 * ``case``   --case-json J [--fluid F.nc] [--sediment S.nc] [--bed B.nc] [--options-json O] --out-dir DIR
   → DIR/metrics.json, DIR/*.csv, DIR/figures/figNN.{png,pdf}, DIR/figures/cycle.gif
-* ``table``  --inputs DIR1/metrics.json ... --out table.csv [--fig-dir FIGS]
+* ``table``  --inputs DIR1/metrics.json ... --out table.csv [--fig-dir FIGS] [--labels set|dir]
 * ``export-paraview`` --case-json J [--sediment S.nc] [--fluid F.nc] --out-dir DIR [--every N] [--fluid-all]
   → DIR/grains.pvd + grains_NNNNN.vtu, DIR/fluid.xdmf + fluid*.bin
 * ``animate`` --case-json J --sediment S.nc --out cycle.gif [--options-json O]
@@ -47,6 +47,9 @@ def _parser():
     t.add_argument("--out", required=True, help="CSV table")
     t.add_argument("--fig-dir", help="directory for the cross-case figures 8, 9, 10, 15, 16")
     t.add_argument("--figure-formats", default="png,pdf", help="comma-separated: png, pdf, svg")
+    t.add_argument("--labels", default="set", choices=["set", "dir"],
+                   help="run labels: case/sediment set (default) or each metrics.json's directory name "
+                        "(one set made on several hosts)")
     e = sub.add_parser("export-paraview", help="grains (VTU + PVD) and fluid (XDMF) for ParaView")
     e.add_argument("--case-json", required=True)
     e.add_argument("--sediment")
@@ -181,7 +184,7 @@ def cmd_case(args):
 def cmd_table(args):
     from .table import run_table, trend_path
     _set_formats(args, "table")
-    rows, drawn, trend = run_table(args.inputs, args.out, args.fig_dir)
+    rows, drawn, trend = run_table(args.inputs, args.out, args.fig_dir, labels=args.labels)
     eq = trend["S_eq_over_H"]
     print(json.dumps({"table": args.out, "trend": str(trend_path(args.out)),
                       "runs": [r["run"] for r in rows],

@@ -23,7 +23,16 @@ length and fluid, closure, sediment and bed settings, read from the provenance e
 carries) are realisations of one setup. Each setup gets one row: the number of beds, the mean Zs,m,
 its sample standard deviation and range, and the mean's error against Xie's measured depth with the
 issue-5 verdict (±15 %) for the mean and for every bed. The trend fit uses a setup's mean where its
-case has several beds at one record length. The same bed twice is a duplicate, refused for the trend.
+case has several beds at one record length. The same bits twice (one seed, one Zs,m to the last digit)
+is a duplicate, refused for the trend; the same seed with another result (another field file, or
+the bed or DEM compiled for another target) is another realisation and counts.
+
+Flow realisations (:mod:`analysis.realisations`): where a setup's records were driven by more than
+one realisation of the SPH flow (:func:`fluid_bits_of`; the same field file made again bit for bit
+is one), its ensemble row also gives the mean of the flows' means, the spread within one flow and
+between them, and the one-way F over the flows with its permutation p-value, so that records
+pooled from several hosts say how much of their spread is the flow's realisation. ``--labels dir`` labels each run by its directory's name, for
+tables that hold one set made on several hosts (``case/set`` would repeat).
 
 Cross-case figures (``--fig-dir``): Fig. 8 (profiles), 9 (Zs,m/H vs h/L with Xie), 10 (Zs/H vs
 t/T), 15 (streaming and bed within L/2), 16 (orbital velocity and suspended ratio at L/8), read from
@@ -40,7 +49,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import bed, figures, wave_theory
+from . import bed, figures, realisations, wave_theory
 from .io import AnalysisInputError, write_rows_csv
 
 COLUMNS = ["run", "case", "T", "H", "h", "L", "kh", "h_over_L", "Zs_m", "Zs_m_over_H", "measured_Zs_m",
@@ -53,13 +62,20 @@ COLUMNS = ["run", "case", "T", "H", "h", "L", "kh", "h_over_L", "Zs_m", "Zs_m_ov
            "flank_steepest_wall", "flank_steepest_sea",
            "node_excursion", "S_eq_over_A", "measured_Zs_m_over_A",
            "bed_seed", "setup", "sediment_git_commit", "fluid_file_created", "fluid_compile_target",
-           "checks_passed", "checks_failed"]
+           "fluid_realisation", "checks_passed", "checks_failed"]
 
-ENSEMBLE_COLUMNS = ["setup", "case", "duration_periods", "n_beds", "bed_seeds", "runs", "git_commits",
-                    "n_fluid_files", "fluid_compile_targets",
+ENSEMBLE_COLUMNS = ["setup", "case", "duration_periods", "n_beds", "n_records", "bed_seeds", "runs",
+                    "same_bits_twice", "git_commits", "n_fluid_files", "n_fluid_realisations",
+                    "fluid_compile_targets",
                     "Zs_m_mean", "Zs_m_std", "Zs_m_min", "Zs_m_max", "Zs_m_over_H_mean",
                     "measured_Zs_m", "error_of_mean_vs_measured", "error_min_vs_measured",
-                    "error_max_vs_measured", "mean_within_15pct", "every_bed_within_15pct"]
+                    "error_max_vs_measured", "mean_within_15pct", "every_bed_within_15pct",
+                    "records_per_fluid_realisation", "Zs_m_fluid_realisation_means",
+                    "Zs_m_mean_of_fluid_realisation_means", "error_of_fluid_realisation_means_vs_measured",
+                    "fluid_realisation_means_within_15pct", "Zs_m_std_within_fluid_realisation",
+                    "Zs_m_std_between_fluid_realisations", "fluid_realisation_F", "fluid_realisation_F_p",
+                    "fluid_realisation_F_p_method"]
+LABELS = ("set", "dir")   # run labels: case/sediment set (the metrics' own), or the metrics' directory name
 GOAL_TOLERANCE = 0.15     # issue 5, goal 7: Zs,m within ±15 % of Xie's measured depth
 
 
@@ -67,7 +83,15 @@ GOAL_TOLERANCE = 0.15     # issue 5, goal 7: Zs,m within ±15 % of Xie's measure
 WAVE_KEYS = ("T", "H", "h", "L", "kh", "h_over_L", "xie_formula_Zs_m")
 
 
-def load_metrics(paths):
+def load_metrics(paths, labels="set"):
+    """The metrics.json files as dicts (``_dir``: their directory), each with a unique ``run`` label.
+
+    ``labels``: ``set`` keeps each file's own ``case/sediment-set`` label, ``dir`` gives each run its
+    directory's name (one set made on several hosts, in directories of its own). Refused, naming the
+    files: a file given twice, a label that repeats, and two files that analyse one sediment file
+    (the same record twice, e.g. analysed again with other code)."""
+    if labels not in LABELS:
+        raise AnalysisInputError(f"table: --labels {labels!r}: must be one of {list(LABELS)}")
     out = []
     for p in paths:
         p = Path(p)
@@ -91,12 +115,35 @@ def load_metrics(paths):
         raise AnalysisInputError(f"table: metrics file(s) {dup} given more than once")
     for m in out:
         m.setdefault("run", m["case"])
+        if labels == "dir":
+            m["run"] = m["_dir"].resolve().name
     runs = [m["run"] for m in out]
     dup = sorted({r for r in runs if runs.count(r) > 1})
     if dup:
-        raise AnalysisInputError(f"table: run label(s) {dup} (case/sediment set) appear more than once "
-                                 "in the inputs")
+        how = ("directory name(s)" if labels == "dir" else
+               "(case/sediment set; one set from several hosts: put each in its own directory and give "
+               "--labels dir)")
+        raise AnalysisInputError(f"table: run label(s) {dup} {how} appear more than once in the inputs")
+    seen = {}
+    for p, m in zip(paths, out):
+        key = sediment_file_of(m)
+        if key is not None and key in seen:
+            raise AnalysisInputError(f"table: {seen[key]} and {p} analyse one sediment file (created "
+                                     f"{key[0]}): the same record twice; give one of them")
+        if key is not None:
+            seen[key] = p
     return out
+
+
+def sediment_file_of(m):
+    """The sediment file a run analysed, as (creation stamp, its whole provenance but the path):
+    two runs made side by side can share a stamp to the second, not a provenance (code version,
+    settings, input files' provenance); None where the metrics.json records no creation stamp."""
+    sed = (m.get("inputs") or {}).get("sediment") or {}
+    if not sed.get("created"):
+        return None
+    return (sed["created"], json.dumps({k: v for k, v in sed.items() if k != "path"}, sort_keys=True,
+                                       default=str))
 
 
 def _config_of(prov):
@@ -152,7 +199,22 @@ def fluid_realisation_of(m):
     except ValueError:
         env = {}
     return dict(fluid_file_created=fl.get("created"),
-                fluid_compile_target=env.get("codegen_cpu") or env.get("host_cpu"))
+                fluid_compile_target=env.get("codegen_cpu") or env.get("host_cpu"),
+                fluid_realisation=fluid_bits_of(m))
+
+
+def fluid_bits_of(m):
+    """Which flow a run was driven by, as the analysis read it: a digest of the fluid results its
+    metrics.json holds (streaming ratio, the Fig. 4 point, the near-bed amplitude at L/8, ... all
+    computed from the field file alone). A field file made again bit for bit on another machine of
+    one family (a new creation stamp) gives the same digest, another realisation of the flow another
+    one. Records to be pooled should be analysed by one analysis version (another one may read the
+    same file into other numbers). Without fluid results: the field file's creation stamp."""
+    f = m.get("fluid")
+    if isinstance(f, dict) and f:
+        return "fluid:" + hashlib.sha1(json.dumps(f, sort_keys=True, default=str).encode()).hexdigest()[:10]
+    created = ((m.get("inputs") or {}).get("fluid") or {}).get("created")
+    return None if created is None else "created:" + str(created)
 
 
 def row_of(m):
@@ -246,13 +308,51 @@ def _groups(rows):
     return out
 
 
+def same_bits_twice(rs):
+    """Pairs of runs among ``rs`` that are one result twice: the same bed seed and the same Zs,m,
+    relative equilibrium and power law to the last digit. Two realisations (another field file,
+    bed or DEM compile target, thread count) never agree to every digit; a run made again bit for
+    bit does, and counting it twice would shrink the spread it is pooled into."""
+    seen, out = {}, []
+    for r in rs:
+        key = (r.get("bed_seed"), r.get("Zs_m"), r.get("S_eq_over_H"), r.get("power_law_a"),
+               r.get("power_law_b"))
+        if r.get("Zs_m") is not None and key in seen:
+            out.append((seen[key], r["run"]))
+        seen.setdefault(key, r["run"])
+    return out
+
+
+def _by_fluid_realisation(rs, zs_of, err):
+    """The ensemble columns of the decomposition by flow realisation (:func:`fluid_bits_of`,
+    :mod:`analysis.realisations`); empty where every run was driven by one."""
+    keep = [r for r in rs if zs_of(r) is not None]
+    st = realisations.by_group([zs_of(r) for r in keep], [r.get("fluid_realisation") for r in keep])
+    if st is None:
+        return {}
+    mm = st["mean_of_group_means"]
+    return dict(records_per_fluid_realisation=";".join(str(n) for n in st["sizes"]),
+                Zs_m_fluid_realisation_means=";".join(f"{v:.6g}" for v in st["group_means"]),
+                Zs_m_mean_of_fluid_realisation_means=mm, error_of_fluid_realisation_means_vs_measured=err(mm),
+                fluid_realisation_means_within_15pct=None if err(mm) is None
+                else bool(abs(err(mm)) <= GOAL_TOLERANCE),
+                Zs_m_std_within_fluid_realisation=st["std_within"],
+                Zs_m_std_between_fluid_realisations=st["std_between"],
+                fluid_realisation_F=st["F"], fluid_realisation_F_p=st["F_p"],
+                fluid_realisation_F_p_method=st["F_p_method"])
+
+
 def ensembles(rows):
     """One row per setup (:func:`setup_of`): the Zs,m of its bed realisations, their mean, sample
-    standard deviation (n − 1; None for one bed) and range, and the errors against Xie's measured
-    depth with the ±15 % verdict for the mean and for every bed. A setup whose bed seed repeats
-    holds a duplicate run and is listed with ``n_beds`` counting distinct seeds; ``n_fluid_files``
-    and ``fluid_compile_targets`` say how many SPH field files (:func:`fluid_realisation_of`) and
-    which compile targets the runs were driven by."""
+    standard deviation (n − 1; None for one record) and range, and the errors against Xie's measured
+    depth with the ±15 % verdict for the mean and for every bed. ``n_beds`` counts distinct seeds,
+    ``n_records`` the runs (a seed made again on another field file or compile target is another
+    record); ``same_bits_twice`` names duplicates (:func:`same_bits_twice`). ``n_fluid_files``,
+    ``n_fluid_realisations`` and ``fluid_compile_targets`` say how many SPH field files (by creation
+    stamp), how many flows (:func:`fluid_bits_of`: a file made again bit for bit is one flow) and
+    which compile targets drove the runs; with two or more flows the row also gives each flow's
+    record count and mean, the mean of those means with its error and verdict, the spread within
+    and between flows and F over them (:mod:`analysis.realisations`)."""
     out = []
     for setup, rs in _groups(rows).items():
         zs = np.array([r["Zs_m"] for r in rs if r.get("Zs_m") is not None], float)
@@ -263,10 +363,12 @@ def ensembles(rows):
         errs = [err(float(v)) for v in zs] if meas else []      # a case without a measured depth: none
         out.append(dict(
             setup="" if setup.startswith("run:") else setup, case=rs[0]["case"],
-            duration_periods=rs[0].get("duration_periods"), n_beds=len(set(seeds)),
+            duration_periods=rs[0].get("duration_periods"), n_beds=len(set(seeds)), n_records=len(rs),
             bed_seeds=";".join(str(x) for x in seeds), runs=";".join(r["run"] for r in rs),
+            same_bits_twice=";".join(f"{a}={b}" for a, b in same_bits_twice(rs)),
             git_commits=";".join(sorted({str(r.get("sediment_git_commit"))[:7] for r in rs})),
             n_fluid_files=len({r.get("fluid_file_created") for r in rs}),
+            n_fluid_realisations=len({r.get("fluid_realisation") for r in rs}),
             fluid_compile_targets=";".join(sorted({str(r.get("fluid_compile_target")) for r in rs})),
             Zs_m_mean=mean, Zs_m_std=float(zs.std(ddof=1)) if zs.size > 1 else None,
             Zs_m_min=float(zs.min()) if zs.size else None, Zs_m_max=float(zs.max()) if zs.size else None,
@@ -275,7 +377,8 @@ def ensembles(rows):
             error_max_vs_measured=max(errs) if errs else None,
             mean_within_15pct=None if err(mean) is None else bool(abs(err(mean)) <= GOAL_TOLERANCE),
             every_bed_within_15pct=bool(all(abs(e) <= GOAL_TOLERANCE for e in errs)) if errs
-            else None))
+            else None,
+            **_by_fluid_realisation(rs, lambda r: r.get("Zs_m"), err)))
     return out
 
 
@@ -287,7 +390,8 @@ def kh_trend(rows):
     (``"60T"``, ...), one run per case (the same case twice at one length, e.g. two sediment sets,
     is refused for that length with a reason rather than counted twice, unless every run of that
     case at that length is a bed realisation of one setup, :func:`setup_of`: then the setup's mean
-    is the case's point, and ``ensembles`` names the case and its number of beds)."""
+    is the case's point, and ``ensembles`` names the case and its number of records; one result
+    twice, :func:`same_bits_twice`, is refused)."""
     out = {"form": "Q/H = a / sinh(kh)^p", "xie": {"a": XIE_COEFF, "p": XIE_SLOPE}}
     best = {}
     for r in rows:
@@ -312,15 +416,15 @@ def kh_trend(rows):
         points, bad = [], []
         for case, cr in by_case.items():
             setups = {r.get("setup") for r in cr}
-            seeds = [r.get("bed_seed") for r in cr]
             if len(cr) > 1 and (len(setups) > 1 or "" in setups or None in setups
-                                or len(set(seeds)) < len(seeds)):
+                                or same_bits_twice(cr)):
                 bad.append(case)
             points.append((cr, float(np.mean([r["Zs_m_over_H"] for r in cr]))))
         if bad:
             zs[length] = dict(n=len(rs), runs=[r["run"] for r in rs],
                               reason=f"a case appears more than once at this record length ({bad}) "
-                                     "other than as bed realisations (bed.seed) of one setup")
+                                     "other than as bed realisations (bed.seed) of one setup, or one "
+                                     "result twice")
             continue
         f = power_fit_in_sinh_kh([cr[0]["kh"] for cr, _ in points], [q for _, q in points])
         f["runs"] = [r["run"] for cr, _ in points for r in cr]
@@ -388,8 +492,8 @@ def ensembles_path(out_csv):
     return _beside(out_csv, ".ensembles.csv")
 
 
-def run_table(inputs, out_csv, fig_dir=None):
-    ms = load_metrics(inputs)
+def run_table(inputs, out_csv, fig_dir=None, labels="set"):
+    ms = load_metrics(inputs, labels=labels)
     out_csv = Path(out_csv)
     out_csv.parent.mkdir(parents=True, exist_ok=True)
     tmp = out_csv.with_name(out_csv.name + ".part")

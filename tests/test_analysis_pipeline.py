@@ -169,8 +169,10 @@ def test_table_across_cases_and_cross_case_figures(case_run, tmp_path, capsys):
     # the copy stands for a metrics.json older than the flank metric: the table computes the flanks
     # from its bed_profile.csv, and must find the first run's own numbers
     # (and it carries an equilibrium of 2 cm, so that S_eq/A is checked with a known value)
+    # (another set: its own sediment file, so another creation stamp)
     m2 = dict(m, run="xie1/other_set", bed=dict({k: v for k, v in m["bed"].items() if k != "first_hole_flanks"},
-                                                S_eq=0.02))
+                                                S_eq=0.02),
+              inputs=dict(m["inputs"], sediment=dict(m["inputs"]["sediment"], created="2026-12-25T00:00:01+00:00")))
     (other / "metrics.json").write_text(json.dumps(m2))
     table = tmp_path / "table.csv"
     rc, stdout, err = run_cli(["table", "--inputs", str(out / "metrics.json"), str(other / "metrics.json"),
@@ -249,10 +251,12 @@ def test_kh_trend_fit_recovers_a_known_law_and_its_uncertainty():
     assert t["Zs_m_over_H"]["180T"]["a"] == pytest.approx(0.9, rel=1e-12)
 
 
-def _realisation(m, run, seed, zs, friction=0.55, field=None):
+def _realisation(m, run, seed, zs, friction=0.55, field=None, flow=1.0):
     """A copy of one run's metrics.json as another bed realisation: its own bed seed, sediment
-    friction and Zs,m (the provenance records the settings: analysis.table.setup_of); ``field``
-    (created, host_cpu): the fluid file made again elsewhere, the same settings."""
+    friction and Zs,m (the provenance records the settings: analysis.table.setup_of) and its own
+    sediment file (creation stamp from the label); ``field`` (created, host_cpu): the fluid file made
+    again elsewhere, the same settings; ``flow`` ≠ 1: another realisation of the flow (the analysis
+    reads another streaming ratio from it: analysis.table.fluid_bits_of)."""
     inputs = dict(m["inputs"])
     if field:
         inputs["fluid"] = dict(inputs["fluid"], created=field[0],
@@ -260,8 +264,11 @@ def _realisation(m, run, seed, zs, friction=0.55, field=None):
     inputs["bed"] = dict(inputs.get("bed") or {}, config_json=json.dumps(
         {"bed": {"seed": seed, "thickness": 0.04, "x0": 0.0}, "grain": {"diameter": 0.004}}))
     inputs["sediment"] = dict(inputs.get("sediment") or {}, git_commit="abcdef0123",
+                              created=f"2026-12-25T00:00:00 {run}",
                               config_json=json.dumps({"contact": {"friction": friction}}))
-    return dict(m, run=run, inputs=inputs, bed=dict(m["bed"], Zs_m=zs, Zs_m_over_H=zs / CASE["H"]))
+    fluid = dict(m["fluid"], streaming_ratio=m["fluid"]["streaming_ratio"] * flow)
+    return dict(m, run=run, inputs=inputs, fluid=fluid,
+                bed=dict(m["bed"], Zs_m=zs, Zs_m_over_H=zs / CASE["H"]))
 
 
 def test_bed_realisations_of_one_setup_are_one_ensemble(case_run, tmp_path, capsys):
@@ -269,13 +276,15 @@ def test_bed_realisations_of_one_setup_are_one_ensemble(case_run, tmp_path, caps
     mean, sample standard deviation and range of Zs,m, the mean's error against Xie's 1.3 cm
     (REFERENCE X2) and the ±15 % verdict (issue 5) for the mean and for every bed; another
     friction is another setup; the trend refuses a case that is there twice other than as
-    realisations of one setup (the same seed twice included)."""
+    realisations of one setup, or one result twice (the same seed and Zs,m). A seed whose bed or
+    DEM was compiled for another target, with another result, is another record of the setup."""
     out, m, _ = case_run
     zs = {1: 0.011, 2: 0.013, 3: 0.0145}                 # errors −15.4 %, 0, +11.5 %
     runs = [_realisation(m, f"xie1/s{s}", s, z, field=("2026-12-25T02:14:14+00:00", "znver3")
                          if s == 3 else None) for s, z in zs.items()]
     runs.append(_realisation(m, "xie1/mu03", 1, 0.02, friction=0.3))
-    runs.append(_realisation(m, "xie1/s1_again", 1, 0.012))
+    runs.append(_realisation(m, "xie1/s1_again", 1, 0.011))          # seed 1's result again: a duplicate
+    runs.append(_realisation(m, "xie1/s1_nofma", 1, 0.012))          # seed 1, DEM for another target
     paths = []
     for r in runs:
         d = tmp_path / r["run"].replace("/", "_")
@@ -297,6 +306,8 @@ def test_bed_realisations_of_one_setup_are_one_ensemble(case_run, tmp_path, caps
     # bed 3 was driven by a field made again on another host: the same setup, a second field file
     host = json.loads(m["inputs"]["fluid"]["environment_json"])
     assert ens[0]["n_fluid_files"] == "2" and ens[1]["n_fluid_files"] == "1"
+    # ... whose fluid results are the first file's to every digit: one flow, made again bit for bit
+    assert ens[0]["n_fluid_realisations"] == "1"
     assert ens[0]["fluid_compile_targets"] == ";".join(sorted({host["codegen_cpu"], "znver3"}))
     v = np.array(list(zs.values()))
     assert float(ens[0]["Zs_m_mean"]) == pytest.approx(v.mean(), rel=1e-5)
@@ -314,9 +325,95 @@ def test_bed_realisations_of_one_setup_are_one_ensemble(case_run, tmp_path, caps
     _, trend = table(paths[:3], "three")
     fit = trend["Zs_m_over_H"][length]
     assert fit["ensembles"] == {"xie1": 3} and fit["n"] == 1 and "at least 3" in fit["reason"]
-    # the same bed twice is a duplicate, not a realisation
-    _, trend = table([paths[0], paths[4]], "twice")
+    # one result twice is a duplicate, not a realisation: named in the ensemble, refused by the trend
+    ens, trend = table([paths[0], paths[4]], "twice")
     assert "more than once" in trend["Zs_m_over_H"][length]["reason"]
+    assert ens[0]["same_bits_twice"] == "xie1/s1=xie1/s1_again" and ens[0]["n_records"] == "2"
+    # the same seed with another result (its DEM compiled for another target) is another record
+    ens, trend = table([paths[0], paths[1], paths[5]], "nofma")
+    assert (ens[0]["n_beds"], ens[0]["n_records"], ens[0]["same_bits_twice"]) == ("2", "3", "")
+    assert trend["Zs_m_over_H"][length]["ensembles"] == {"xie1": 3}
+    # one field: no decomposition by flow; the cells are empty
+    assert ens[0]["n_fluid_realisations"] == "1" and ens[0]["fluid_realisation_F"] == ""
+
+
+def test_one_set_from_several_hosts_is_pooled_by_flow(case_run, tmp_path, capsys):
+    """One sediment set made on two hosts (its label repeats): refused with case/set labels and a
+    hint, pooled with ``--labels dir``; the ensemble splits the records by the flow that drove them
+    (two field realisations), with the mean of the flows' means, the pooled within-flow and the
+    random-effects between-flow spread and F with its exact permutation p-value, each against the
+    one-way formulas (analysis.realisations) evaluated here by hand. The same sediment file analysed
+    twice is refused."""
+    out, m, _ = case_run
+    host_a = {1: 0.0128, 2: 0.0139}                               # flow A, beds 1-2
+    host_b = {1: 0.0160, 2: 0.0168, 3: 0.0155}                    # flow B, beds 1-3
+    paths = []
+    for host, flow, zs in (("a", 1.0, host_a), ("b", 1.02, host_b)):
+        for seed, z in zs.items():
+            r = _realisation(m, f"xie1/kn16_seed{seed}", seed, z, flow=flow,
+                             field=(f"2026-12-2{1 if host == 'a' else 5}T00:00:00+00:00", host))
+            r["inputs"]["sediment"]["created"] += host
+            d = tmp_path / f"{host}_seed{seed}"
+            d.mkdir()
+            (d / "metrics.json").write_text(json.dumps(r))
+            paths.append(str(d / "metrics.json"))
+    rc, _, err = run_cli(["table", "--inputs", *paths, "--out", str(tmp_path / "t.csv")], capsys)
+    assert rc == 2 and "appear more than once" in err and "--labels dir" in err
+    rc, _, err = run_cli(["table", "--labels", "dir", "--inputs", *paths, "--out", str(tmp_path / "t.csv")],
+                         capsys)
+    assert rc == 0, err
+    with open(tmp_path / "t.csv") as fh:
+        assert [r["run"] for r in csv.DictReader(fh)] == ["a_seed1", "a_seed2", "b_seed1", "b_seed2", "b_seed3"]
+    with open(tmp_path / "t.ensembles.csv") as fh:
+        (e,) = list(csv.DictReader(fh))
+    assert (e["n_beds"], e["n_records"], e["n_fluid_files"], e["n_fluid_realisations"]) == ("3", "5", "2", "2")
+    assert e["records_per_fluid_realisation"] == "2;3"
+    a, b = np.array(list(host_a.values())), np.array(list(host_b.values()))
+    allv = np.concatenate([a, b])
+    msw = (((a - a.mean()) ** 2).sum() + ((b - b.mean()) ** 2).sum()) / (5 - 2)
+    msb = (2 * (a.mean() - allv.mean()) ** 2 + 3 * (b.mean() - allv.mean()) ** 2) / (2 - 1)
+    n0 = (5 - (4 + 9) / 5) / (2 - 1)
+    mm = (a.mean() + b.mean()) / 2
+    assert float(e["Zs_m_mean_of_fluid_realisation_means"]) == pytest.approx(mm, rel=1e-5)
+    assert float(e["error_of_fluid_realisation_means_vs_measured"]) == pytest.approx(mm / 0.013 - 1, rel=1e-4)
+    assert float(e["Zs_m_std_within_fluid_realisation"]) == pytest.approx(np.sqrt(msw), rel=1e-5)
+    assert float(e["Zs_m_std_between_fluid_realisations"]) == pytest.approx(np.sqrt((msb - msw) / n0), rel=1e-5)
+    assert float(e["fluid_realisation_F"]) == pytest.approx(msb / msw, rel=1e-5)
+    # 10 ways to deal five records 2 + 3; only the observed split (host A's two lowest) reaches its F
+    assert e["fluid_realisation_F_p_method"] == "exact" and float(e["fluid_realisation_F_p"]) == pytest.approx(0.1)
+    # the mean of all five is +15.4 % (outside ±15 %), the mean of the flows' means +13.3 % (inside)
+    assert (e["mean_within_15pct"], e["fluid_realisation_means_within_15pct"]) == ("False", "True")
+    # one sediment file analysed twice (another directory, the same provenance): the same record twice
+    d = tmp_path / "a_seed1_reanalysed"
+    shutil.copytree(Path(paths[0]).parent, d)
+    rc, _, err = run_cli(["table", "--labels", "dir", "--inputs", paths[0], str(d / "metrics.json"),
+                          "--out", str(tmp_path / "t3.csv")], capsys)
+    assert rc == 2 and "analyse one sediment file" in err and "a_seed1_reanalysed" in err
+
+
+def test_one_way_statistics_and_permutation_p_against_known_answers(monkeypatch):
+    """analysis.realisations on layouts whose answers are known by hand: [1,2,3] | [4,5,6] has
+    MS_between 13.5, MS_within 1, F 13.5, n0 3; of its 20 deals into 3 + 3 two (the observed one and
+    its mirror) separate the groups fully, so the exact p is 0.1; 14 records into 2 + 7 + 5 can be
+    dealt 72,072 ways; random deals (forced by a low limit) give p near the exact one; constant
+    groups have no F."""
+    from analysis import realisations as R
+    st = R.one_way([[1, 2, 3], [4, 5, 6]])
+    assert (st["ms_between"], st["ms_within"], st["F"], st["n0"]) == pytest.approx((13.5, 1.0, 13.5, 3.0))
+    assert st["std_between"] == pytest.approx(np.sqrt(12.5 / 3)) and st["std_within"] == pytest.approx(1.0)
+    assert R.permutation_p([[1, 2, 3], [4, 5, 6]]) == dict(p=pytest.approx(0.1), method="exact", deals=20)
+    assert R.n_deals([2, 7, 5]) == 72072
+    rng = np.random.default_rng(3)
+    g = [rng.normal(0, 1, 4), rng.normal(0.8, 1, 4), rng.normal(0.2, 1, 3)]        # 11,550 deals
+    exact = R.permutation_p(g)
+    assert exact["method"] == "exact"
+    monkeypatch.setattr(R, "EXACT_LIMIT", 10)
+    rand = R.permutation_p(g)
+    assert rand["method"].startswith("20000 random") and rand["p"] == pytest.approx(exact["p"], abs=0.01)
+    assert R.by_group([1.0, 1.0, 2.0, 2.0], ["a", "a", "b", "b"])["F"] is None       # no spread within
+    assert R.by_group([1.0, 2.0], ["a", "a"]) is None                                 # one group
+    with pytest.raises(ValueError, match="at least two groups"):
+        R.one_way([[1.0, 2.0]])
 
 
 def test_kh_trend_fits_the_mean_of_a_cases_bed_realisations():

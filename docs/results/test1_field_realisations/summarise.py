@@ -10,14 +10,21 @@ realisation of the flume: the same configs, compiled for another target); the re
 differ in the bed (seed) or, with the same seed, in the bits of the bed or DEM stage. Prints per
 group n, mean, sample standard deviation; the within-field (pooled) and between-field standard
 deviations (one-way random effects, Searle's n0 for unequal groups); and the one-way F statistic
-with its permutation p-value (records shuffled across the groups, 20,000 draws, seed 0; scipy is
-not a dependency), for the three fields and for this host's two alone; and, bed by bed (the same
-bed file and DEM on this host), the relative change the no-FMA field makes, with the exact
-sign-flip p-value of its mean."""
+with its exact permutation p-value (every deal of the records into groups of these sizes), for the
+three fields and for this host's two alone, all from `analysis.realisations` (which `python -m
+analysis table` uses for the same numbers in its ensembles); and, bed by bed (the same bed file and
+DEM on this host), the relative change the no-FMA field makes, with the exact sign-flip p-value of
+its mean.
+
+`python -m analysis table --labels dir --inputs <the 14 metrics.json> --out T.csv` gives the same
+pooled numbers in `T.ensembles.csv`, the groups found from the records themselves (the two AVX-512
+field files are one flow, made again bit for bit)."""
 import json
 from pathlib import Path
 
 import numpy as np
+
+from analysis import realisations
 
 R = Path(__file__).resolve().parents[1]
 B = "xie1_60T_kn16_calibrated_closure_prog25_flatbed"
@@ -43,14 +50,6 @@ def zs(name):
     return json.loads(p.read_text())["bed"]["Zs_m"] if p.exists() else None
 
 
-def f_stat(groups):
-    allv = np.concatenate(groups)
-    k, n = len(groups), allv.size
-    ssb = sum(g.size * (g.mean() - allv.mean()) ** 2 for g in groups)
-    ssw = sum(((g - g.mean()) ** 2).sum() for g in groups)
-    return (ssb / (k - 1)) / (ssw / (n - k)), ssb / (k - 1), ssw / (n - k)
-
-
 def main():
     out, groups = {"measured_Zs_m": MEASURED, "groups": {}}, []
     for label, names in GROUPS.items():
@@ -62,28 +61,20 @@ def main():
             missing=[n for n, z in recs.items() if z is None], n=int(v.size),
             mean=float(v.mean()), std=float(v.std(ddof=1)) if v.size > 1 else None,
             error_of_mean_vs_measured=float(v.mean() / MEASURED - 1))
-    F, msb, msw = f_stat(groups)
-    sizes = np.array([g.size for g in groups])
-    n0 = (sizes.sum() - (sizes ** 2).sum() / sizes.sum()) / (len(groups) - 1)
+    st = realisations.one_way(groups)
+    perm = realisations.permutation_p(groups)
     allv = np.concatenate(groups)
-    rng = np.random.default_rng(0)
-    cuts = np.cumsum(sizes)[:-1]
-    hits = sum(f_stat(np.split(rng.permutation(allv), cuts))[0] >= F for _ in range(20000))
-    means = np.array([g.mean() for g in groups])
+    means = np.array(st["group_means"])
     out.update(
         n_records=int(allv.size), n_fields=len(groups),
-        within_field_std=float(np.sqrt(msw)),
-        between_field_std=float(np.sqrt(max(msb - msw, 0.0) / n0)),
-        F=float(F), F_permutation_p=float((hits + 1) / 20001),
+        within_field_std=st["std_within"], between_field_std=st["std_between"],
+        F=st["F"], F_permutation_p=perm["p"], F_permutation_method=perm["method"],
         mean_of_field_means=float(means.mean()),
         error_of_mean_of_field_means_vs_measured=float(means.mean() / MEASURED - 1),
         all_records_mean=float(allv.mean()), all_records_std=float(allv.std(ddof=1)))
     # this host's two fields alone (every stage but the fluid the same code and machine)
-    F2, _, _ = f_stat(groups[1:])
-    allv2 = np.concatenate(groups[1:])
-    cut2 = [groups[1].size]
-    hits2 = sum(f_stat(np.split(rng.permutation(allv2), cut2))[0] >= F2 for _ in range(20000))
-    out.update(this_host_F=float(F2), this_host_F_permutation_p=float((hits2 + 1) / 20001))
+    out.update(this_host_F=realisations.one_way(groups[1:])["F"],
+               this_host_F_permutation_p=realisations.permutation_p(groups[1:])["p"])
     # paired by bed: the relative change the no-FMA field makes, and the exact sign-flip p-value
     rel = np.array([zs(b) / zs(a) - 1 for a, b in PAIRS.values()])
     signs = np.array(np.meshgrid(*[[1, -1]] * rel.size)).reshape(rel.size, -1).T
