@@ -110,11 +110,16 @@ def fig07_pattern(snaps, L, stem, title="test"):
 
 
 def fig08_profiles(cases, stem):
-    """``cases``: list of dict(name, x_over_L, zb_over_H, measured_x_over_L?, measured_z_over_H?)."""
+    """``cases``: list of dict(name, x_over_L, zb_over_H, measured_x_over_L?, measured_z_over_H?,
+    band? (lo, hi): the range of an ensemble's runs about its mean profile, drawn shaded)."""
     n = len(cases)
     fig, axes = plt.subplots(n, 1, figsize=(7, 1.8 * n + 0.6), sharex=True, squeeze=False)
     for ax, c in zip(axes[:, 0], cases):
-        ax.plot(c["x_over_L"], c["zb_over_H"], "k-", label="numerical")
+        if c.get("band") is not None:
+            ax.fill_between(c["x_over_L"], c["band"][0], c["band"][1], color="0.8", lw=0,
+                            label="range of the runs")
+        ax.plot(c["x_over_L"], c["zb_over_H"], "k-", label="numerical (mean)" if c.get("band") is not None
+                else "numerical")
         if c.get("measured_x_over_L") is not None:
             ax.plot(c["measured_x_over_L"], c["measured_z_over_H"], "ro", ms=3, label="measured")
         ax.axhline(0, color="0.6", lw=0.5)
@@ -128,16 +133,24 @@ def fig08_profiles(cases, stem):
 
 def fig09_max_scour(points, stem, depth=0.30, s_eq_fit=None):
     """``points``: list of dict(name, h_over_L, zs_m_over_H, measured_over_H, s_eq_over_H (an
-    identified equilibrium, optional)); ``s_eq_fit``: :func:`analysis.table.power_fit_in_sinh_kh`
-    of the equilibria (dict(a, p, p_se)), drawn as a dashed line."""
+    identified equilibrium, optional), members and std (optional: an ensemble's runs, drawn as
+    small marks, and the mean ± one standard deviation)); ``s_eq_fit``:
+    :func:`analysis.table.power_fit_in_sinh_kh` of the equilibria (dict(a, p, p_se)), dashed."""
     fig, ax = plt.subplots(figsize=(5, 4))
     hl = np.linspace(0.08, 0.2, 200)
     # Xie: S/H = 0.4 / sinh(kh)^1.35 with kh = 2π h/L (REFERENCE X1)
     ax.plot(hl, 0.4 / np.sinh(2 * np.pi * hl) ** 1.35, "k-", label="Xie S/H = 0.4/sinh(kh)^1.35")
     any_eq = False
     stacked = {}                 # runs at one h/L (bed realisations): labels stacked, not overprinted
+    any_members = False
     for p in points:
-        ax.plot(p["h_over_L"], p["zs_m_over_H"], "bs", label=None)
+        if p.get("members"):
+            any_members = True
+            ax.plot([p["h_over_L"]] * len(p["members"]), p["members"], "s", color="tab:blue", ms=3,
+                    alpha=0.35, mew=0, label=None)
+            ax.errorbar(p["h_over_L"], p["zs_m_over_H"], yerr=p["std"], fmt="bs", capsize=3, label=None)
+        else:
+            ax.plot(p["h_over_L"], p["zs_m_over_H"], "bs", label=None)
         if p.get("measured_over_H") is not None:
             ax.plot(p["h_over_L"], p["measured_over_H"], "ro", mfc="none", label=None)
         if p.get("s_eq_over_H") is not None:
@@ -147,7 +160,8 @@ def fig09_max_scour(points, stem, depth=0.30, s_eq_fit=None):
         j = stacked[key] = stacked.get(key, -1) + 1
         ax.annotate(p["name"], (p["h_over_L"], p["zs_m_over_H"]), xytext=(4, 4 - 10 * j),
                     textcoords="offset points", fontsize=6, rotation=25)
-    ax.plot([], [], "bs", label="numerical Zs,m")
+    ax.plot([], [], "bs", label="numerical Zs,m" + (" (ensembles: mean ± s.d., runs small)"
+                                                     if any_members else ""))
     if any_eq:
         ax.plot([], [], "b^", mfc="none", label="numerical S_eq (identified)")
     ax.plot([], [], "ro", mfc="none", label="measured (Xie 1981)")
@@ -166,10 +180,14 @@ def fig09_max_scour(points, stem, depth=0.30, s_eq_fit=None):
 def fig10_scour_development(series, stem):
     """``series``: list of dict(name, t_over_T, zs_over_H (period-averaged), fit=dict(a, b) or None,
     zs_inst_over_H (per snapshot, optional), saturation (:func:`analysis.bed.saturation_fit`,
-    optional: drawn dashed, labelled "not identified" when the record is still growing))."""
+    optional: drawn dashed, labelled "not identified" when the record is still growing), band
+    (optional (lo, hi): the range of an ensemble's runs about its mean, shaded))."""
     fig, ax = plt.subplots(figsize=(6, 4))
     for s in series:
         line, = ax.plot(s["t_over_T"], s["zs_over_H"], "o-", ms=2, lw=0.8, label=f"{s['name']} (period mean)")
+        if s.get("band") is not None:
+            ax.fill_between(s["t_over_T"], s["band"][0], s["band"][1], color=line.get_color(), alpha=0.2,
+                            lw=0)
         if s.get("zs_inst_over_H") is not None:
             ax.plot(s["t_over_T"], s["zs_inst_over_H"], ".", ms=1.5, color=line.get_color(), alpha=0.4)
         if s.get("fit"):

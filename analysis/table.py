@@ -45,6 +45,7 @@ import hashlib
 import json
 import math
 import os
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -203,16 +204,34 @@ def fluid_realisation_of(m):
                 fluid_realisation=fluid_bits_of(m))
 
 
+FLOW_DIGITS = 8     # significant digits of the fluid results that tell two flows apart (fluid_bits_of)
+
+
+def _rounded(v, digits):
+    """``v`` with every float rounded to ``digits`` significant digits (lists and dicts recursed)."""
+    if isinstance(v, float):
+        return float(f"{v:.{digits}g}") if math.isfinite(v) else str(v)
+    if isinstance(v, dict):
+        return {k: _rounded(x, digits) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [_rounded(x, digits) for x in v]
+    return v
+
+
 def fluid_bits_of(m):
     """Which flow a run was driven by, as the analysis read it: a digest of the fluid results its
     metrics.json holds (streaming ratio, the Fig. 4 point, the near-bed amplitude at L/8, ... all
     computed from the field file alone). A field file made again bit for bit on another machine of
     one family (a new creation stamp) gives the same digest, another realisation of the flow another
-    one. Records to be pooled should be analysed by one analysis version (another one may read the
-    same file into other numbers). Without fluid results: the field file's creation stamp."""
+    one. The results are compared to ``FLOW_DIGITS`` significant digits: one field file read on
+    two hosts can differ in the last bit of a sum (numpy's SIMD kernels), while two flows differ
+    from the third digit on (test 1's streaming ratio: 0.94413, 0.94424, 0.95616 for its three).
+    Records to be pooled should be analysed by one analysis version (another one may read the same
+    file into other numbers). Without fluid results: the field file's creation stamp."""
     f = m.get("fluid")
     if isinstance(f, dict) and f:
-        return "fluid:" + hashlib.sha1(json.dumps(f, sort_keys=True, default=str).encode()).hexdigest()[:10]
+        text = json.dumps(_rounded(f, FLOW_DIGITS), sort_keys=True, default=str)
+        return "fluid:" + hashlib.sha1(text.encode()).hexdigest()[:10]
     created = ((m.get("inputs") or {}).get("fluid") or {}).get("created")
     return None if created is None else "created:" + str(created)
 
@@ -517,10 +536,123 @@ def run_table(inputs, out_csv, fig_dir=None, labels="set"):
     return rows, drawn, trend
 
 
+def _same_grid(arrays):
+    """True when every array is present and has the first one's shape and values to 1e-3 of its
+    mean spacing (one grid: the bins of a bed profile move by ~1e-4 of a bin with the grains)."""
+    if any(a is None for a in arrays):
+        return False
+    a0 = np.asarray(arrays[0], float)
+    if a0.ndim != 1 or a0.size < 2:
+        return False
+    tol = 1e-3 * float(np.nanmax(a0) - np.nanmin(a0)) / (a0.size - 1)
+    return all(np.asarray(a, float).shape == a0.shape and np.allclose(a, a0, rtol=0.0, atol=tol,
+                                                                      equal_nan=True) for a in arrays)
+
+
+def _mean_band(arrays):
+    """(mean, min, max) over runs of one grid, NaN-aware; None when the grids differ."""
+    if not arrays or any(a is None for a in arrays):
+        return None
+    shapes = {np.shape(a) for a in arrays}
+    if len(shapes) != 1:
+        return None
+    st = np.vstack([np.asarray(a, float)[None] for a in arrays])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)      # an all-NaN column stays NaN
+        return np.nanmean(st, axis=0), np.nanmin(st, axis=0), np.nanmax(st, axis=0)
+
+
+def figure_groups(ms):
+    """Runs drawn as one in the cross-case figures: {setup id: [indices into ms]} for every setup
+    (:func:`setup_of`) with two or more runs, in first-appearance order. With tens of bed
+    realisations, a figure of every run is a figure of labels; an ensemble is drawn as its mean with
+    the range of its runs (and in Fig. 9 every run as a small mark with the mean ± one standard
+    deviation), labelled once with its case, record length and number of runs."""
+    groups = {}
+    for n, m in enumerate(ms):
+        sid, _ = setup_of(m)
+        if sid is not None:
+            groups.setdefault(sid, []).append(n)
+    return {k: v for k, v in groups.items() if len(v) > 1}
+
+
+def _group_label(ms, idx):
+    m = ms[idx[0]]
+    dur = (m.get("bed") or {}).get("duration_periods")
+    length = f", {round(float(dur))} T" if dur is not None else ""
+    return f"{m['case']}{length}: mean of {len(idx)} runs"
+
+
+def _collapse(entries, ms, groups, merge):
+    """``entries``: (index into ms, figure entry) pairs; each group's entries replaced by
+    ``merge(label, [entries])`` at the place of its first run; None from merge keeps them apart."""
+    of = {n: sid for sid, idx in groups.items() for n in idx}
+    out, done = [], set()
+    for n, e in entries:
+        sid = of.get(n)
+        if sid is None:
+            out.append(e)
+            continue
+        if sid in done:
+            continue
+        done.add(sid)
+        members = [ee for nn, ee in entries if of.get(nn) == sid]
+        merged = merge(_group_label(ms, groups[sid]), members) if len(members) > 1 else None
+        out.extend([merged] if merged is not None else members)
+    return out
+
+
+def _merge_profiles(label, es):
+    if not _same_grid([e["x_over_L"] for e in es]):
+        return None
+    mb = _mean_band([e["zb_over_H"] for e in es])
+    return dict(es[0], name=label, zb_over_H=mb[0], band=(mb[1], mb[2]))
+
+
+def _merge_points(label, es):
+    v = np.array([e["zs_m_over_H"] for e in es], float)
+    eq = [e["s_eq_over_H"] for e in es if e.get("s_eq_over_H") is not None]
+    return dict(es[0], name=label, zs_m_over_H=float(v.mean()), std=float(v.std(ddof=1)),
+                members=[float(x) for x in v], s_eq_over_H=float(np.mean(eq)) if len(eq) == len(es) else None)
+
+
+def _merge_series(label, es):
+    if not _same_grid([e["t_over_T"] for e in es]):
+        return None
+    mb = _mean_band([e["zs_over_H"] for e in es])
+    return dict(name=label, t_over_T=es[0]["t_over_T"], zs_over_H=mb[0], band=(mb[1], mb[2]),
+                fit=None, zs_inst_over_H=None, saturation=None)
+
+
+def _merge_curves(label, es, pairs):
+    """The mean of each curve ``y`` over the runs on the grid ``x``, for (x, (y, ...)) in ``pairs``;
+    a curve no run has stays None; None (runs kept apart) when only some have it or grids differ."""
+    out = dict(es[0], name=label)
+    for x, ys in pairs:
+        if all(e[x] is None for e in es):
+            continue
+        if not _same_grid([e[x] for e in es]):
+            return None
+        for y in ys:
+            mb = _mean_band([e[y] for e in es])
+            if mb is None:
+                return None
+            out[y] = mb[0]
+    return out
+
+
+def _merge_streaming(label, es):
+    return _merge_curves(label, es, (("x_over_L", ("u_nb", "u_lh")), ("bed_x_over_L", ("zb_over_H",))))
+
+
+def _merge_cycle(label, es):
+    return _merge_curves(label, es, (("phase_u", ("u",)), ("phase_r", ("ratio",))))
+
+
 def cross_case_figures(ms, fig_dir, trend=None):
     fig_dir.mkdir(parents=True, exist_ok=True)
     prof, pts, ser, f15, f16 = [], [], [], [], []
-    for m in ms:
+    for n, m in enumerate(ms):
         w, d = m["wave"], m["_dir"]
         H, L = w["H"], w["L"]
         bp = read_csv_columns(d / "bed_profile.csv")
@@ -531,31 +663,37 @@ def cross_case_figures(ms, fig_dir, trend=None):
         b = m.get("bed") or {}
         if bp is not None:
             mp = (m.get("case_input") or {}).get("measured_profile")
-            prof.append(dict(name=m["run"], x_over_L=bp["x_over_L"],
-                             zb_over_H=(bp["zb_final"] - bp["zb_initial"]) / H,
-                             measured_x_over_L=np.asarray(mp["x"]) / L if mp else None,
-                             measured_z_over_H=np.asarray(mp["z"]) / H if mp else None))
+            prof.append((n, dict(name=m["run"], x_over_L=bp["x_over_L"],
+                                 zb_over_H=(bp["zb_final"] - bp["zb_initial"]) / H,
+                                 measured_x_over_L=np.asarray(mp["x"]) / L if mp else None,
+                                 measured_z_over_H=np.asarray(mp["z"]) / H if mp else None)))
         if b.get("Zs_m_over_H") is not None:
             meas = w.get("measured_Zs_m")
             sat = b.get("saturation") or {}
-            pts.append(dict(name=m["run"], h_over_L=w["h_over_L"], zs_m_over_H=b["Zs_m_over_H"],
-                            measured_over_H=meas / H if meas is not None else None,
-                            s_eq_over_H=sat.get("s_eq") if sat.get("identified") else None))
+            pts.append((n, dict(name=m["run"], h_over_L=w["h_over_L"], zs_m_over_H=b["Zs_m_over_H"],
+                                measured_over_H=meas / H if meas is not None else None,
+                                s_eq_over_H=sat.get("s_eq") if sat.get("identified") else None)))
         if st is not None:
-            ser.append(dict(name=m["run"], t_over_T=st["t_over_T"], zs_over_H=st["Zs_period_mean_over_H"],
-                            fit=b.get("power_law"), zs_inst_over_H=st["Zs_over_H"],
-                            saturation=b.get("saturation")))
+            ser.append((n, dict(name=m["run"], t_over_T=st["t_over_T"], zs_over_H=st["Zs_period_mean_over_H"],
+                                fit=b.get("power_law"), zs_inst_over_H=st["Zs_over_H"],
+                                saturation=b.get("saturation"))))
         if sm is not None or bp is not None:
-            f15.append(dict(name=m["run"], x_over_L=sm["x_over_L"] if sm is not None else None,
-                            u_nb=sm["u_near_bed"] if sm is not None else None,
-                            u_lh=sm["u_longuet_higgins"] if sm is not None else None,
-                            bed_x_over_L=bp["x_over_L"] if bp is not None else None,
-                            zb_over_H=(bp["zb_final"] - bp["zb_initial"]) / H if bp is not None else None))
+            f15.append((n, dict(name=m["run"], x_over_L=sm["x_over_L"] if sm is not None else None,
+                                u_nb=sm["u_near_bed"] if sm is not None else None,
+                                u_lh=sm["u_longuet_higgins"] if sm is not None else None,
+                                bed_x_over_L=bp["x_over_L"] if bp is not None else None,
+                                zb_over_H=(bp["zb_final"] - bp["zb_initial"]) / H if bp is not None else None)))
         if sc is not None or fc is not None:
-            f16.append(dict(name=m["run"], phase_u=fc["phase"] if fc is not None else None,
-                            u=fc["u_near_bed"] if fc is not None else None,
-                            phase_r=sc["phase"] if sc is not None else None,
-                            ratio=sc["suspended_ratio"] if sc is not None else None))
+            f16.append((n, dict(name=m["run"], phase_u=fc["phase"] if fc is not None else None,
+                                u=fc["u_near_bed"] if fc is not None else None,
+                                phase_r=sc["phase"] if sc is not None else None,
+                                ratio=sc["suspended_ratio"] if sc is not None else None)))
+    groups = figure_groups(ms)
+    prof = _collapse(prof, ms, groups, _merge_profiles)
+    pts = _collapse(pts, ms, groups, _merge_points)
+    ser = _collapse(ser, ms, groups, _merge_series)
+    f15 = _collapse(f15, ms, groups, _merge_streaming)
+    f16 = _collapse(f16, ms, groups, _merge_cycle)
     drawn = {}
     if prof:
         drawn["fig08"] = figures.fig08_profiles(prof, fig_dir / "fig08")

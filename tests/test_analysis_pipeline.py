@@ -350,7 +350,10 @@ def test_one_set_from_several_hosts_is_pooled_by_flow(case_run, tmp_path, capsys
     paths = []
     for host, flow, zs in (("a", 1.0, host_a), ("b", 1.02, host_b)):
         for seed, z in zs.items():
-            r = _realisation(m, f"xie1/kn16_seed{seed}", seed, z, flow=flow,
+            # host A's second file reads the same flow to the last bits only (numpy's SIMD sums on
+            # another host): one flow all the same
+            r = _realisation(m, f"xie1/kn16_seed{seed}", seed, z,
+                             flow=1.0 + 1e-14 if (host, seed) == ("a", 2) else flow,
                              field=(f"2026-12-2{1 if host == 'a' else 5}T00:00:00+00:00", host))
             r["inputs"]["sediment"]["created"] += host
             d = tmp_path / f"{host}_seed{seed}"
@@ -389,6 +392,52 @@ def test_one_set_from_several_hosts_is_pooled_by_flow(case_run, tmp_path, capsys
     rc, _, err = run_cli(["table", "--labels", "dir", "--inputs", paths[0], str(d / "metrics.json"),
                           "--out", str(tmp_path / "t3.csv")], capsys)
     assert rc == 2 and "analyse one sediment file" in err and "a_seed1_reanalysed" in err
+
+
+def test_cross_case_figures_draw_an_ensemble_as_its_mean_and_range(case_run, tmp_path, monkeypatch):
+    """Three bed realisations of one setup beside one run of another (friction 0.3): the figures
+    get one entry for the ensemble (its mean profile with the range of its runs, Fig. 9's mean ± one
+    standard deviation with every run as a small mark, the mean Zs(t) with its range) and one for
+    the single run. The realisations' final beds are the first one's raised by 0, 3 and 6 mm, so
+    the mean is +3 mm and the range 0 to +6 mm (in H) everywhere."""
+    from analysis import figures
+    from analysis.table import cross_case_figures, load_metrics
+    out, m, _ = case_run
+    H = CASE["H"]
+    paths = []
+    for k, (name, seed, zs, mu) in enumerate((("s1", 1, 0.011, 0.55), ("s2", 2, 0.013, 0.55),
+                                              ("s3", 3, 0.0145, 0.55), ("mu03", 1, 0.02, 0.3))):
+        d = tmp_path / name
+        shutil.copytree(out, d)
+        (d / "metrics.json").write_text(json.dumps(_realisation(m, f"xie1/{name}", seed, zs, friction=mu)))
+        with open(d / "bed_profile.csv") as fh:
+            rows = list(csv.DictReader(fh))
+        for r in rows:                                  # (an empty cell is a bin without grains)
+            r["zb_final"] = repr(float(r["zb_final"]) + 0.003 * k) if r["zb_final"] else ""
+        with open(d / "bed_profile.csv", "w", newline="") as fh:
+            wr = csv.DictWriter(fh, list(rows[0]))
+            wr.writeheader()
+            wr.writerows(rows)
+        paths.append(d / "metrics.json")
+    got = {}
+    for key in ("fig08_profiles", "fig09_max_scour", "fig10_scour_development", "fig15_streaming_and_bed"):
+        monkeypatch.setattr(figures, key, lambda entries, stem, _k=key, **kw: got.setdefault(_k, entries) and [])
+    cross_case_figures(load_metrics(paths), tmp_path / "figs")
+    prof, pts, ser = got["fig08_profiles"], got["fig09_max_scour"], got["fig10_scour_development"]
+    assert [e["name"] for e in prof] == ["xie1, 4 T: mean of 3 runs", "xie1/mu03"]
+    with open(out / "bed_profile.csv") as fh:
+        base = list(csv.DictReader(fh))
+    zb0 = np.array([(float(r["zb_final"] or "nan") - float(r["zb_initial"] or "nan")) / H for r in base])
+    assert np.isfinite(zb0).sum() > 10
+    np.testing.assert_allclose(prof[0]["zb_over_H"], zb0 + 0.003 / H, atol=1e-9)
+    np.testing.assert_allclose(prof[0]["band"][0], zb0, atol=1e-9)
+    np.testing.assert_allclose(prof[0]["band"][1], zb0 + 0.006 / H, atol=1e-9)
+    assert "band" not in prof[1]
+    v = np.array([0.011, 0.013, 0.0145]) / H
+    assert pts[0]["members"] == pytest.approx(list(v)) and pts[0]["zs_m_over_H"] == pytest.approx(v.mean())
+    assert pts[0]["std"] == pytest.approx(v.std(ddof=1)) and "members" not in pts[1]
+    assert len(ser) == 2 and ser[0]["fit"] is None and ser[0]["band"] is not None
+    assert [e["name"] for e in got["fig15_streaming_and_bed"]] == [prof[0]["name"], "xie1/mu03"]
 
 
 def test_one_way_statistics_and_permutation_p_against_known_answers(monkeypatch):
