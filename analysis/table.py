@@ -342,11 +342,11 @@ def same_bits_twice(rs):
     return out
 
 
-def _by_fluid_realisation(rs, zs_of, err):
+def _by_fluid_realisation(rs, err):
     """The ensemble columns of the decomposition by flow realisation (:func:`fluid_bits_of`,
     :mod:`analysis.realisations`); empty where every run was driven by one."""
-    keep = [r for r in rs if zs_of(r) is not None]
-    st = realisations.by_group([zs_of(r) for r in keep], [r.get("fluid_realisation") for r in keep])
+    keep = [r for r in rs if r.get("Zs_m") is not None]
+    st = realisations.by_group([r["Zs_m"] for r in keep], [r.get("fluid_realisation") for r in keep])
     if st is None:
         return {}
     mm = st["mean_of_group_means"]
@@ -397,7 +397,7 @@ def ensembles(rows):
             mean_within_15pct=None if err(mean) is None else bool(abs(err(mean)) <= GOAL_TOLERANCE),
             every_bed_within_15pct=bool(all(abs(e) <= GOAL_TOLERANCE for e in errs)) if errs
             else None,
-            **_by_fluid_realisation(rs, lambda r: r.get("Zs_m"), err)))
+            **_by_fluid_realisation(rs, err)))
     return out
 
 
