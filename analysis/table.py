@@ -31,8 +31,9 @@ Flow realisations (:mod:`analysis.realisations`): where a setup's records were d
 one realisation of the SPH flow (:func:`fluid_bits_of`; the same field file made again bit for bit
 is one), its ensemble row also gives the mean of the flows' means, the spread within one flow and
 between them, and the one-way F over the flows with its permutation p-value, so that records
-pooled from several hosts say how much of their spread is the flow's realisation. ``--labels dir`` labels each run by its directory's name, for
-tables that hold one set made on several hosts (``case/set`` would repeat).
+pooled from several hosts say how much of their spread is the flow's realisation. ``--labels dir``
+labels each run by its directory's name, for tables that hold one set made on several hosts
+(``case/set`` would repeat).
 
 Cross-case figures (``--fig-dir``): Fig. 8 (profiles), 9 (Zs,m/H vs h/L with Xie), 10 (Zs/H vs
 t/T), 15 (streaming and bed within L/2), 16 (orbital velocity and suspended ratio at L/8), read from
@@ -602,11 +603,18 @@ def _collapse(entries, ms, groups, merge):
     return out
 
 
-def _merge_profiles(label, es):
-    if not _same_grid([e["x_over_L"] for e in es]):
+def _merge_banded(label, es, x, y, **over):
+    """One entry for the runs ``es``: the mean of curve ``y`` on the common grid ``x`` with the runs'
+    range as ``band`` (``over``: keys the merged entry sets, e.g. no per-run fit); None when the
+    grids differ."""
+    if not _same_grid([e[x] for e in es]):
         return None
-    mb = _mean_band([e["zb_over_H"] for e in es])
-    return dict(es[0], name=label, zb_over_H=mb[0], band=(mb[1], mb[2]))
+    mb = _mean_band([e[y] for e in es])
+    return dict(es[0], name=label, band=(mb[1], mb[2]), **{y: mb[0]}, **over)
+
+
+def _merge_profiles(label, es):
+    return _merge_banded(label, es, "x_over_L", "zb_over_H")
 
 
 def _merge_points(label, es):
@@ -617,11 +625,7 @@ def _merge_points(label, es):
 
 
 def _merge_series(label, es):
-    if not _same_grid([e["t_over_T"] for e in es]):
-        return None
-    mb = _mean_band([e["zs_over_H"] for e in es])
-    return dict(name=label, t_over_T=es[0]["t_over_T"], zs_over_H=mb[0], band=(mb[1], mb[2]),
-                fit=None, zs_inst_over_H=None, saturation=None)
+    return _merge_banded(label, es, "t_over_T", "zs_over_H", fit=None, zs_inst_over_H=None, saturation=None)
 
 
 def _merge_curves(label, es, pairs):
