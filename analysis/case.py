@@ -325,6 +325,42 @@ OUTPUT_NAMES = frozenset({"metrics.json", "figures", "bed_profile.csv", "scour_t
                           "streaming.csv", "fluid_cycle_L8.csv"})
 
 
+def reference_checks(sr, fr, L):
+    """The targets a record is judged by, {name: True | False | None (not measurable)}; reported in
+    metrics["checks"], never asserted. ``sr`` is the bed summary, ``fr`` the fluid results (either
+    may be None), L the wavelength.
+
+    * X2 (REFERENCE): Zs,m within ±30 % of Xie's measured depth;
+    * X3 (REFERENCE, and goal 7's "deepest scour between L/8 and 3L/8"): the first hole, the
+      deepest scour in front of the wall (bed.first_hole), lies in [L/8, 3L/8]; None where the
+      bed does not cover that window;
+    * X4 (REFERENCE): the pattern period within L/2 ± 15 %;
+    * issue 5, goal 7: Zs,m within ±15 % of measured, and the pattern period within L/2 ± 10 %;
+    * bed_deep_enough_for_measured_Zs_m (no target; whether the bed could show the measured depth
+      at all): the free thickness in the scour window ≥ measured Zs,m + floor_margin_diameters D;
+    * S1 (REFERENCE): near-bed streaming toward the antinodes, and within a factor 2 of
+      Longuet-Higgins."""
+    ck = {}
+    if sr is not None:
+        xs_ = sr["first_hole_x"]
+        ck["X3_deepest_scour_in_L8_3L8"] = (None if xs_ is None or not sr["bed_covers_L8_to_3L8"]
+                                             else bool(L / 8 <= xs_ <= 3 * L / 8))
+        pp = sr["pattern_period_over_L"]
+        ck["X4_pattern_period_L2_pm15pct"] = None if pp is None else bool(abs(pp / 0.5 - 1) <= 0.15)
+        ck["issue5_pattern_period_L2_pm10pct"] = None if pp is None else bool(abs(pp / 0.5 - 1) <= 0.10)
+        err = sr["relative_error_vs_measured"]
+        if err is not None:
+            ck["X2_Zs_m_within_30pct_of_measured"] = bool(abs(err) <= 0.30)
+            ck["issue5_Zs_m_within_15pct_of_measured"] = bool(abs(err) <= 0.15)
+        if sr["free_thickness_needed_for_measured"] is not None and sr["free_thickness_in_scour_window"] is not None:
+            ck["bed_deep_enough_for_measured_Zs_m"] = bool(
+                sr["free_thickness_in_scour_window"] >= sr["free_thickness_needed_for_measured"])
+    if fr is not None and fr.get("streaming_ratio") is not None:
+        ck["S1_streaming_toward_antinodes"] = bool(fr["streaming_ratio"] > 0)
+        ck["S1_streaming_within_factor_2"] = bool(0.5 <= fr["streaming_ratio"] <= 2.0)
+    return ck
+
+
 def check_out_dir(out_dir, inputs):
     """Refuse an output directory the analysis must not replace, before any work.
 
@@ -549,24 +585,8 @@ def _analyze_and_write(tmp, out_dir, case, opts, fluid, sed, fluid_path, sedimen
                           [(float(p), float(u)) for p, u in zip(c["phase"], c["u"])])
         metrics["fluid"] = fr
 
-    # ---- checks against REFERENCE targets (reported, never asserted here)
-    ck = metrics["checks"]
-    if sr is not None:
-        xs_ = sr["first_hole_x"]      # X3 is the hole in front of the wall (first node)
-        ck["X3_deepest_scour_in_L8_3L8"] = (None if xs_ is None or not sr["bed_covers_L8_to_3L8"]
-                                             else bool(L / 8 <= xs_ <= 3 * L / 8))
-        pp = sr["pattern_period_over_L"]
-        ck["X4_pattern_period_L2_pm15pct"] = None if pp is None else bool(abs(pp / 0.5 - 1) <= 0.15)
-        if sr["relative_error_vs_measured"] is not None:
-            ck["X2_Zs_m_within_30pct_of_measured"] = bool(abs(sr["relative_error_vs_measured"]) <= 0.30)
-            ck["issue5_Zs_m_within_15pct_of_measured"] = bool(abs(sr["relative_error_vs_measured"]) <= 0.15)
-        if sr["free_thickness_needed_for_measured"] is not None and sr["free_thickness_in_scour_window"] is not None:
-            # not a REFERENCE target: whether the bed could reach the measured depth at all
-            ck["bed_deep_enough_for_measured_Zs_m"] = bool(
-                sr["free_thickness_in_scour_window"] >= sr["free_thickness_needed_for_measured"])
-    if fr is not None and fr.get("streaming_ratio") is not None:
-        ck["S1_streaming_toward_antinodes"] = bool(fr["streaming_ratio"] > 0)
-        ck["S1_streaming_within_factor_2"] = bool(0.5 <= fr["streaming_ratio"] <= 2.0)
+    # ---- checks against REFERENCE targets and issue 5's goal 7 (reported, never asserted here)
+    metrics["checks"].update(reference_checks(sr, fr, L))
 
     # ---- figures
     nd = metrics["not_drawn"]

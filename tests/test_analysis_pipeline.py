@@ -130,7 +130,38 @@ def test_case_metrics_match_the_prescribed_answers(case_run):
         last = list(csv.DictReader(fh))[-1]
     assert (int(last["sheet"]), int(last["saltation"]), int(last["suspended"])) == (6, 3, 4)
     assert m["checks"]["X3_deepest_scour_in_L8_3L8"] and m["checks"]["S1_streaming_toward_antinodes"]
+    assert m["checks"]["issue5_pattern_period_L2_pm10pct"] is True      # the pattern is L/2 by construction
     assert m["inputs"]["sediment"]["stage"] == "sediment"
+
+
+def test_reference_checks_at_their_bounds():
+    """case.reference_checks against the targets' own bounds: X3 the first hole in [L/8, 3L/8];
+    the pattern period L/2 ± 15 % (REFERENCE X4) and ± 10 % (issue 5, goal 7), so 0.53 L passes
+    both, 0.56 L only X4 and 0.60 L neither; Zs,m −20 % of measured passes X2 (±30 %) but not goal 7
+    (±15 %); what cannot be measured is None or absent, not False."""
+    from analysis.case import reference_checks
+    L = 2.0
+
+    def bed(hole_x, pp, err, covers=True):
+        return dict(first_hole_x=hole_x, bed_covers_L8_to_3L8=covers, pattern_period_over_L=pp,
+                    relative_error_vs_measured=err, free_thickness_needed_for_measured=0.03,
+                    free_thickness_in_scour_window=0.04)
+
+    ck = reference_checks(bed(0.5, 0.53, -0.20), {"streaming_ratio": 0.8}, L)
+    assert ck == {"X3_deepest_scour_in_L8_3L8": True, "X4_pattern_period_L2_pm15pct": True,
+                  "issue5_pattern_period_L2_pm10pct": True, "X2_Zs_m_within_30pct_of_measured": True,
+                  "issue5_Zs_m_within_15pct_of_measured": False, "bed_deep_enough_for_measured_Zs_m": True,
+                  "S1_streaming_toward_antinodes": True, "S1_streaming_within_factor_2": True}
+    ck = reference_checks(bed(0.76, 0.56, 0.10), None, L)
+    assert (ck["X3_deepest_scour_in_L8_3L8"], ck["X4_pattern_period_L2_pm15pct"],
+            ck["issue5_pattern_period_L2_pm10pct"], ck["issue5_Zs_m_within_15pct_of_measured"]) == \
+        (False, True, False, True)
+    assert "S1_streaming_toward_antinodes" not in ck
+    ck = reference_checks(bed(0.24, 0.60, None, covers=False), None, L)
+    assert ck["X3_deepest_scour_in_L8_3L8"] is None and ck["X4_pattern_period_L2_pm15pct"] is False
+    assert ck["issue5_pattern_period_L2_pm10pct"] is False and "X2_Zs_m_within_30pct_of_measured" not in ck
+    assert reference_checks(bed(0.5, None, 0.0), None, L)["issue5_pattern_period_L2_pm10pct"] is None
+    assert reference_checks(None, None, L) == {}
 
 
 def test_case_writes_every_figure_and_the_animation(case_run):
