@@ -57,11 +57,17 @@ def uniform_flow_profile(z, U, w_s, diameter=D, roughness=2.5, c_sigma=1.27):
 
 
 def rouse_cloud(work, u_star, nu, gravity, duration, n=400, width=2.0, seed=1, diameter=D,
-                uniform_U=None):
-    """Run the cloud; returns (centre heights of every snapshot after duration/4, P, info).
+                uniform_U=None, dt=2e-5):
+    """Run the cloud; returns (centre heights of a snapshot every 0.05 s after duration/4, P, info).
 
     ``uniform_U``: a uniform flow of that speed instead of the log law (u_star then unused but
-    for P), the grains starting on :func:`uniform_flow_profile`."""
+    for P), the grains starting on :func:`uniform_flow_profile`. ``dt``: the DEM step (and
+    contact.dt, from which k_n follows); 2e-5 s resolves a flume grain's contacts. The dilute
+    tracers touch only the wall, and their own time scales are far longer (the Stokes time τ_p,
+    2.8 ms at ν = 1e-3, and T_L, 0.1 s at 2 D). Measured (400 grains, 40 s, weighted fit): at
+    1e-4 s = τ_p/28 the exponent is +5.8 % (log layer) and +7.3 % (uniform flow) of the reference
+    over 12 seeds, at 2e-5 s +8.5 % and +6.4 % over 4: no difference beyond the seeds' (s.d. about
+    4 % a seed). The snapshot interval is 0.05 s whatever dt."""
     from .synthetic import uniform_field
     work = Path(work)
     if uniform_U is None:
@@ -70,7 +76,7 @@ def rouse_cloud(work, u_star, nu, gravity, duration, n=400, width=2.0, seed=1, d
     else:
         f = uniform_field(work / f"uniform_{uniform_U}_{seed}.nc", U=uniform_U,
                           x=(-0.01, width + 0.01), z=(-0.01, 0.5), n=(3, 52), t1=10.0)
-    cfg = config.validate({"grain": {"diameter": diameter}, "contact": {"dt": 2e-5},
+    cfg = config.validate({"grain": {"diameter": diameter}, "contact": {"dt": dt},
                            "bed": {"x0": 0.0, "x1": width, "far_end": "periodic"},
                            "fluid": {"source": "series"}})
     src = FluidSource(f, cfg, 0.0, width, diameter)
@@ -89,13 +95,14 @@ def rouse_cloud(work, u_star, nu, gravity, duration, n=400, width=2.0, seed=1, d
     fl = FluidParams(on=True, submerged=True, nu=nu, exposure="none", lift_model="none",
                      dispersion="langevin", dispersion_seed=seed)
     s = DemSystem(x, z, diameter, np.zeros(n, np.int8), 2650.0, config.contact_parameters(cfg),
-                  Domain(0.0, width, 0.0, periodic=True, skin=0.4 * diameter), 2e-5,
+                  Domain(0.0, width, 0.0, periodic=True, skin=0.4 * diameter), dt,
                   gravity=gravity, fluid=fl)
     s.rebuild()
     frames = src.bracket(0.0)                         # steady field: one pair of frames
     heights = []
+    per_snapshot = max(1, round(0.05 / dt))
     while s.time < duration:
-        s.advance(2500, frames)
+        s.advance(per_snapshot, frames)
         if s.time > duration / 4:
             heights.append(s.z.copy())
     src.close()
@@ -141,17 +148,23 @@ def profile(heights, diameter=D):
     return np.sqrt(edges[1:] * edges[:-1]), cnt / np.diff(edges), cnt
 
 
-def log_slope(zc, c):
-    """−d ln c / d ln z, least squares over the bins."""
-    return float(-np.polyfit(np.log(zc), np.log(c), 1)[0])
+def log_slope(zc, c, counts=None):
+    """−d ln c / d ln z, least squares over the bins; with ``counts`` (the grains counted in each
+    bin) weighted by √count, the inverse of the counting error of ln c. Unweighted, the top bins
+    (a few hundredths of the grains) set the slope's noise: over 12 noise seeds of the 400-grain,
+    40 s uniform-flow cloud at dt = 1e-4 s its s.d. was 7.3 % of the exponent unweighted and
+    4.2 % weighted, the means within the noise (+8.8 and +7.3 %)."""
+    w = None if counts is None else np.sqrt(np.asarray(counts, float))
+    return float(-np.polyfit(np.log(zc), np.log(c), 1, w=w)[0])
 
 
 def profile_exponent(heights, diameter=D):
-    """−d ln c / d ln z of the height histogram between 2 D and 20 D (log-spaced bins)."""
+    """−d ln c / d ln z of the height histogram between 2 D and 20 D (log-spaced bins), the fit
+    weighted by the bins' counts (:func:`log_slope`)."""
     zc, c, cnt = profile(heights, diameter)
     if np.any(cnt <= 50):
         raise ValueError(f"too few grains per height bin for a profile: {cnt.tolist()}")
-    return log_slope(zc, c)
+    return log_slope(zc, c, cnt)
 
 
 def main(out, duration=90.0, seeds=(1, 2), processes=None):
@@ -172,19 +185,21 @@ def main(out, duration=90.0, seeds=(1, 2), processes=None):
     for (name, seed), (h, P, info) in zip(keys, rouse_clouds(work, jobs, processes)):
         nu, g, U = regimes[name]
         e = profile_exponent(h)
-        zc, c, _ = profile(h)
+        zc, c, cnt = profile(h)
         if U is None:              # the Rouse profile
             ref_e = P
             ref_c = c[0] * (zc / zc[0]) ** (-P)
-        else:                      # the walk's own zero-flux profile in a uniform flow
+        else:                      # the walk's own zero-flux profile in a uniform flow, same fit
             ref_c = c[0] * uniform_flow_profile(zc, U, info["w_s"])
-            ref_e = log_slope(zc, ref_c)
+            ref_e = log_slope(zc, ref_c, cnt)
         curves[(name, seed)] = (zc, c, ref_c, ref_e)
         rows.append(dict(regime=name, seed=seed, nu=nu, gravity=g, u_star=u_star,
                          uniform_U=U, exponent=e, expected_exponent=ref_e,
                          exponent_over_expected=e / ref_e, **info))
     res = dict(description=__doc__.strip().splitlines()[0], duration=duration,
-               averaged_after=duration / 4, grains=400, bins_D=list(BIN_EDGES_D), rows=rows,
+               averaged_after=duration / 4, grains=400, bins_D=list(BIN_EDGES_D),
+               fit="least squares of ln c on ln z, weighted by the square root of each bin's count",
+               rows=rows,
                wall_seconds=time.time() - t0)
     out.write_text(json.dumps(res, indent=1))
     _figure(curves, out.with_suffix(".png"))

@@ -92,13 +92,32 @@ def test_drift_is_the_height_derivative_of_sigma_w_on_both_sides_of_the_clamp(pr
     assert _drift(U0, 0.0, 0.5 * z_min, z_min, z0, c_sigma)[0] == 0.0
 
 
+def test_profile_slope_is_exact_on_a_power_law_and_weighted_by_counts():
+    """log_slope: a pure power law gives its exponent with or without weights; with counts, the top
+    bin (1/60 of the bottom bin's grains on z^−1.78 over 2–20 D) off by a factor 2 moves the fit
+    a quarter as much as unweighted (weights √count; −0.046 against −0.194)."""
+    zc = np.geomspace(2 * D, 20 * D, 7)
+    c = zc ** -1.78
+    cnt = 1e6 * c / c[0]
+    assert log_slope(zc, c) == pytest.approx(1.78, rel=1e-12)
+    assert log_slope(zc, c, cnt) == pytest.approx(1.78, rel=1e-12)
+    bent = c.copy()
+    bent[-1] *= 2.0                       # the top bin off by a factor 2
+    unweighted, weighted = log_slope(zc, bent) - 1.78, log_slope(zc, bent, cnt) - 1.78
+    assert unweighted < -0.15 and abs(weighted) < 0.3 * abs(unweighted), (unweighted, weighted)
+
+
+SEEDS = (1, 2, 3, 4)
+CLOUD_DT = 1e-4     # s; the dilute tracers' step (rouse_cloud: no difference from 2e-5 beyond noise)
+
+
 @pytest.fixture(scope="module")
 def clouds(tmp_path_factory):
-    """The four 40 s clouds of the two profile tests below (400 grains each: the tracer log layer
-    and the uniform flow, noise seeds 1 and 2), run side by side, one process per core
-    (validation_dispersion.rouse_clouds): (regime, seed) -> (heights, P, info)."""
-    keys = [("log", 1), ("log", 2), ("uniform", 1), ("uniform", 2)]
-    jobs = [dict(u_star=0.0197, nu=1e-3, gravity=9.81, duration=40.0, seed=seed,
+    """The eight 40 s clouds of the two profile tests below (400 grains each: the tracer log layer
+    and the uniform flow, noise seeds 1–4, DEM step 1e-4 s), run side by side, one process per
+    core (validation_dispersion.rouse_clouds): (regime, seed) -> (heights, P, info)."""
+    keys = [(kind, seed) for kind in ("log", "uniform") for seed in SEEDS]
+    jobs = [dict(u_star=0.0197, nu=1e-3, gravity=9.81, duration=40.0, seed=seed, dt=CLOUD_DT,
                  uniform_U=(0.15 if kind == "uniform" else None)) for kind, seed in keys]
     return dict(zip(keys, rouse_clouds(tmp_path_factory.mktemp("clouds"), jobs)))
 
@@ -110,11 +129,13 @@ def test_settling_tracers_keep_the_rouse_profile(clouds):
     sediment_stage/validation_dispersion.py, which also runs the flume's grain) with grains light
     enough to follow the fluid (Stokes number τ_p/T_L = 0.011 at 5 D; a viscous fluid
     ν = 1e-3 m²/s, w_s = 0.0144 m/s, P = 1.78 at u* = 0.0197 m/s, the paper's Table 1 u*).
-    Measured (40 s, 400 grains, from the Rouse profile): exponent +4.2 % and +7.7 % of P on noise
-    seeds 1 and 2 (+6.1 % on seed 3): a little steeper than the diffusion limit, since a grain
-    settles 0.9 D in one T_L at 5 D. Tolerance on the mean of two seeds ±15 %."""
+    Measured (40 s, 400 grains, dt 1e-4 s, count-weighted fit between 2 and 20 D): exponent +5.1,
+    +12.5, +1.7 and +6.7 % of P on noise seeds 1–4, mean +6.5 % (+5.8 % over seeds 1–12, s.d.
+    3.6 % a seed; at dt 2e-5 s +8.5 % over seeds 1–4): a little steeper than the diffusion limit,
+    since a grain settles 0.9 D in one T_L at 5 D. Tolerance on the mean of the four seeds ±15 %
+    (over four times the s.d. of that mean)."""
     e = []
-    for seed in (1, 2):
+    for seed in SEEDS:
         heights, P, info = clouds[("log", seed)]
         assert P == pytest.approx(1.78, abs=0.01) and info["stokes_at_5D"] < 0.02
         e.append(profile_exponent(heights))
@@ -125,20 +146,23 @@ def test_tracers_in_a_uniform_flow_follow_the_well_mixed_profile(clouds):
     """Where the flow has no log layer (a uniform U, as the SPH flume's near the bed), σ_w = c_σ u*
     falls with height, and only Thomson's well-mixed drift (kernels.dispersion_update) keeps
     settling tracers on the zero-flux profile of the walk's own diffusivity K = κ u*(z) z:
-    c ∝ exp(−∫ w_s/K dz) (validation_dispersion.uniform_flow_profile). U = 0.15 m/s
-    (u* 0.019 m/s at 2 D, 0.011 at 20 D). Measured (40 s): the fitted exponent between 2 and
-    20 D is −0.5 % of the profile's (2.49) on seed 1 and +1.7 % on seed 2 (+11.5 % on seed 3;
-    without the drift −5.9 % on seed 1, measured before the clamp's drift was made exact).
-    Tolerance on the mean of seeds 1 and 2 ±15 %."""
-    slopes = []
-    for seed in (1, 2):
+    c ∝ exp(−∫ w_s/K dz) (validation_dispersion.uniform_flow_profile; its unweighted slope between
+    2 and 20 D is 2.49). U = 0.15 m/s (u* 0.019 m/s at 2 D, 0.011 at 20 D). Measured (40 s, dt
+    1e-4 s, the count-weighted fit of the cloud and of the profile on the cloud's counts): +5.2,
+    +15.3, +8.1 and +9.0 % of the profile's exponent on seeds 1–4, mean +9.4 % (+7.3 % over seeds
+    1–12, s.d. 4.2 % a seed; at dt 2e-5 s +6.4 % over seeds 1–4; without the drift −5.9 % on
+    seed 1, unweighted, measured before the clamp's drift was made exact). Tolerance on the mean
+    of the four seeds ±15 %."""
+    slopes, refs = [], []
+    for seed in SEEDS:
         heights, _, info = clouds[("uniform", seed)]
         zc, c, cnt = profile(heights)
         assert np.all(cnt > 50), (seed, cnt)
         ref = uniform_flow_profile(zc, 0.15, info["w_s"])
         assert log_slope(zc, ref) == pytest.approx(2.49, abs=0.01)
-        slopes.append(log_slope(zc, c))
-    assert np.mean(slopes) == pytest.approx(log_slope(zc, ref), rel=0.15), slopes
+        slopes.append(log_slope(zc, c, cnt))
+        refs.append(log_slope(zc, ref, cnt))
+    assert np.mean(slopes) == pytest.approx(np.mean(refs), rel=0.15), (slopes, refs)
 
 
 def test_clouds_side_by_side_equal_one_at_a_time(tmp_path):
