@@ -12,6 +12,8 @@
 #                  config/bed_thickness.yaml config/bed_seeds_3to5.yaml --config 'cases=[xie2]'
 # Tests 3 (6 cm bed, the kn16_bed6cm_seed* sets, config/bed_thickness.yaml) and 4 (7 cm bed, the
 # kn16_bed7cm_seed* sets, config/bed_thickness_xie4.yaml) the same way, for five-bed means of all four.
+# Result (2026-12-25, znver3 host): test 3 on beds 3-5 -21.7, -23.1, -24.2 % (mean of five -25.2 %),
+# test 4 on beds 3-5 -55.3, -52.4, -54.0 % (mean of five -53.0 %).
 sediment:
   sets:
     kn16_seed3:        {contact.dt: 1.8e-5, bed.seed: 3}
