@@ -178,6 +178,24 @@ def bed_surface(grid: ProfileGrid, x, z, diameter, threshold=0.4, gap_diameters=
     return surface_from_solid_fraction(grid, phi, threshold, gap), phi
 
 
+def solid_above_surface(grid: ProfileGrid, phi, zb):
+    """Solid height [m] above each bin's surface: Σ φ × slab height over the slabs at or above z_b
+    (NaN where z_b is). The surface is the top of the lowest dense layer with a gap of one grain
+    above it (:func:`surface_from_solid_fraction`), so a loose pocket inside the bed (a run of
+    slabs under the threshold as tall as the gap) reads as the surface and the bed above it as
+    erosion. Grains lying or hopping above the bed add little (one disc in a 2 D bin is 0.39 D);
+    several grain diameters of solid above z_b are the bed itself: the surface fell through
+    (docs/results.md § Tests 3 and 4 on more beds, test 4's bed 5)."""
+    phi = np.asarray(phi)
+    zb = np.asarray(zb, np.float64)
+    out = np.full(zb.shape, np.nan)
+    ok = np.flatnonzero(np.isfinite(zb))
+    j0 = np.ceil((zb[ok] - grid.z0) / grid.slab_height - 1e-9).astype(np.int64)
+    csum = np.concatenate([np.cumsum(phi[:, ::-1], axis=1)[:, ::-1], np.zeros((phi.shape[0], 1))], axis=1)
+    out[ok] = csum[ok, np.clip(j0, 0, phi.shape[1])] * grid.slab_height
+    return out
+
+
 def smooth_profile(zb, window_bins):
     """NaN-aware centred moving average over ``window_bins`` bins (odd; 1 = no smoothing)."""
     zb = np.asarray(zb, np.float64)

@@ -37,6 +37,7 @@ from .snapshots import Progress, SnapshotAnalyzer
 log = logging.getLogger("analysis")
 
 END_MARGIN_WAVELENGTHS = 0.05   # bed interior excludes this much (≥ 10 D) at the seaward end
+FALL_THROUGH_DIAMETERS = 5.0    # solid above a bin's surface that marks a fall-through (bed.solid_above_surface)
 
 
 def write_csv(path, header, rows):
@@ -73,6 +74,34 @@ def wave_summary(case):
 # --------------------------------------------------------------------------------------------
 # sediment
 # --------------------------------------------------------------------------------------------
+def _fall_through(solid_above, x_bins, window, in_final, t_rel):
+    """Where the bed surface fell through a loose pocket (more than FALL_THROUGH_DIAMETERS of solid
+    above a bin's raw surface, bed.solid_above_surface): counts of snapshots, in the scour window
+    and in the final window that Zs,m averages, and when. A warning, not a correction: z_b keeps
+    its definition."""
+    with np.errstate(invalid="ignore"):
+        hit = solid_above > FALL_THROUGH_DIAMETERS
+    in_win = (x_bins >= window[0]) & (x_bins <= window[1])
+    snaps = hit.any(axis=1)
+    snaps_win = hit[:, in_win].any(axis=1)
+    res = dict(threshold_diameters=FALL_THROUGH_DIAMETERS, snapshots=int(snaps.sum()),
+               snapshots_in_scour_window=int(snaps_win.sum()),
+               final_window_snapshots_in_scour_window=int((snaps_win & in_final).sum()),
+               max_solid_above_diameters=_f(float(np.nanmax(solid_above)))
+               if np.isfinite(solid_above).any() else None,
+               scour_window_t_over_T=[_f(float(t_rel[snaps_win].min())), _f(float(t_rel[snaps_win].max()))]
+               if snaps_win.any() else None,
+               definition=(f"snapshots with a bin holding more than {FALL_THROUGH_DIAMETERS:g} D of solid "
+                           "(area over bin width) above its raw surface z_b: the surface fell through a loose "
+                           "pocket and that bin reads bed as erosion (analysis.bed.solid_above_surface)"))
+    if res["snapshots_in_scour_window"]:
+        log.warning("bed surface fell through a loose pocket in the scour window in %d snapshot(s) (t/T %s), "
+                    "%d of them in the final window of Zs,m: Zs there reads bed as erosion",
+                    res["snapshots_in_scour_window"], res["scour_window_t_over_T"],
+                    res["final_window_snapshots_in_scour_window"])
+    return res
+
+
 def analyze_sediment(sed, case, opts):
     T, H, L = case["T"], case["H"], 2 * math.pi / case["k"]
     an = SnapshotAnalyzer(sed, opts)
@@ -96,6 +125,7 @@ def analyze_sediment(sed, case, opts):
     prof_cnt = np.zeros((prof_edges.size - 1, 6))
     zb_raw = np.full((n, g.nx), np.nan)
     zb = np.full((n, g.nx), np.nan)
+    solid_above = np.full((n, g.nx), np.nan)     # [D]; bed.solid_above_surface
     mode_counts = np.zeros((n, 4), np.int64)
     loads, load_phase = [], []
     keep = {}
@@ -103,6 +133,7 @@ def analyze_sediment(sed, case, opts):
     for i in range(n):
         s = an.analyze(i)
         zb_raw[i], zb[i] = s.zb_raw, s.zb
+        solid_above[i] = bed.solid_above_surface(g, s.phi, s.zb_raw) / D
         free = sed.fixed == 0
         if i == 0:
             floor_z = bed.floor_height(s.z[~free], sed.diameter[~free])
@@ -225,6 +256,7 @@ def analyze_sediment(sed, case, opts):
         anim_idx=sorted(anim_idx), final_mode_fraction=(mode_counts[-1] / nf).tolist(),
         cycle_mode_fraction=(mode_counts[in_cycle].mean(0) / nf).tolist(), stage_ratio=stage,
         floor_z=floor_z, free_thickness=free_thickness, floor_clearance=floor_clearance,
+        fall_through=_fall_through(solid_above, x_bins, (x_lo, x_hi), in_final, t_rel),
     )
 
 
@@ -505,6 +537,7 @@ def _analyze_and_write(tmp, out_dir, case, opts, fluid, sed, fluid_path, sedimen
                               "minus floor_z in the scour window; floor_clearance_final: final z_b minus "
                               "floor_z at the Zs,m point"),
             free_thickness_needed_for_measured=_f(meas + opts["floor_margin_diameters"] * D) if meas else None,
+            surface_fall_through=S["fall_through"],
             bed_clock_factor=clock,
             T_s_lab_periods=_f(S["saturation"]["tau"] * clock)
             if clock and (S["saturation"] or {}).get("tau") else None,

@@ -72,6 +72,10 @@ def test_case_metrics_match_the_prescribed_answers(case_run):
     assert b["deposition_x"] < 3 * 2 * D                        # the antinode at the wall
     assert b["pattern_period_over_L"] == pytest.approx(0.5, rel=0.03)
     assert b["pattern"]["extrema_period"] == pytest.approx(L / 2, rel=0.05)
+    # an intact lattice bed has no fall-through of its surface (bed.solid_above_surface)
+    ft = b["surface_fall_through"]
+    assert ft["snapshots"] == 0 and ft["scour_window_t_over_T"] is None
+    assert ft["max_solid_above_diameters"] < ft["threshold_diameters"]   # 1.2 D: the grains placed above the bed (sheet, saltation, suspension)
     # flanks of the first hole: the prescribed surface's steepest |dz/dx| on each side (wall: from
     # x = 0; sea: to the hole + 3L/8, past the antinode bar at L/2) and its crest over the hole
     a_final = zs_expected / float(-synthetic_case.surface(x_expected, 1.0, L))

@@ -228,3 +228,29 @@ def test_hole_flanks_of_a_known_asymmetric_hole_and_a_sinusoid():
     # no crest above the hole on one side (the hole at the end of the profile): None, not 0
     mono = bed.hole_flanks(xs[:201], zs[:201], lam / 2, 0.0, lam, 10 * D)
     assert mono["sea"] is None and mono["wall"]["crest_height"] == pytest.approx(2 * a, rel=1e-6)
+
+
+def test_a_loose_pocket_inside_the_bed_is_told_by_the_solid_above_its_surface():
+    """A pocket of two missing grain rows near the bottom of a ten-row bed, as tall as the surface's
+    one-grain gap, is read as the surface (the lowest dense layer with a gap above it: the
+    definition of surface_from_solid_fraction, kept as it is); solid_above_surface tells it from
+    the bed: the rows above the pocket (more than 5 D of solid) against less than half a grain
+    on the intact bed and under a grain hopping above it (one disc in a 2 D bin: π/8 D)."""
+    x, z, _ = synthetic.lattice_bed(lambda xx: 0 * xx, 0.0, 0.2, D, n_rows=10)
+    rows = np.unique(np.round(z, 9))
+    pocket = (x > 0.08) & (x < 0.12) & np.isin(np.round(z, 9), rows[1:3])
+    xs = np.concatenate([x[~pocket], [0.03]])
+    zs = np.concatenate([z[~pocket], [z.max() + 3 * D]])     # one grain hopping above the bed
+    d = np.full(xs.size, D)
+    g = bed.ProfileGrid.for_grains(xs, zs, d, 2.0, 0.25)
+    zb, phi = bed.bed_surface(g, xs, zs, d)
+    above = bed.solid_above_surface(g, phi, zb) / D
+    inside = (g.x_centres > 0.09) & (g.x_centres < 0.11)
+    intact = ((g.x_centres > 2 * D) & (g.x_centres < 0.07)) | ((g.x_centres > 0.13) & (g.x_centres < 0.2 - 2 * D))
+    assert np.all(zb[inside] < rows[4]) and np.all(zb[intact] > rows[-1])     # fell to the pocket
+    assert np.all(above[inside] > 5.0)
+    assert np.nanmax(above[intact]) < 0.5
+    # the slabs summed are exactly the ones at or above z_b
+    i = int(np.flatnonzero(inside)[0])
+    j0 = int(np.ceil((zb[i] - g.z0) / g.slab_height))
+    assert above[i] * D == pytest.approx(phi[i, j0:].sum() * g.slab_height, rel=1e-12)
