@@ -12,7 +12,11 @@ segment difference, :func:`disc_area_below`) in the bin holding its centre; φ =
 the first height above which φ stays below ``solid_fraction_threshold`` (default 0.4; random
 packings of discs have φ ≈ 0.8) for at least one grain diameter; linear interpolation between slab
 centres gives sub-slab resolution. Grains in suspension or saltation above a gap do not raise the
-bed (the upper envelope of the *dense* layer). Bins with no grain are NaN. The profile is then
+bed (the upper envelope of the *dense* layer). The same rule reads a loose pocket inside the bed (a
+run of slabs under the threshold one diameter tall) as the surface and the bed above it as erosion;
+:func:`solid_above_surface` measures the solid left above z_b, and the case analysis warns of and
+reports (``surface_fall_through``) every snapshot where a bin holds more than 5 D of it. Bins with
+no grain are NaN. The profile is then
 smoothed with a moving average of width ``smoothing`` (default 5 D) — the scour pattern has a
 length scale L/4 ≫ D.
 
