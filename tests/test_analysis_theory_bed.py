@@ -231,8 +231,8 @@ def test_hole_flanks_of_a_known_asymmetric_hole_and_a_sinusoid():
 
 
 def test_a_loose_pocket_inside_the_bed_is_told_by_the_solid_above_its_surface():
-    """A pocket of two missing grain rows near the bottom of a ten-row bed, as tall as the surface's
-    one-grain gap, is read as the surface (the lowest dense layer with a gap above it: the
+    """A pocket of two missing grain layers (1.7 D) near the bottom of a twenty-layer hexagonal bed
+    (synthetic.lattice_bed, ten grains a column), over the surface's one-grain gap, is read as the surface (the lowest dense layer with a gap above it: the
     definition of surface_from_solid_fraction, kept as it is); solid_above_surface tells it from
     the bed: the rows above the pocket (more than 5 D of solid) against less than half a grain
     on the intact bed and under a grain hopping above it (one disc in a 2 D bin: π/8 D)."""
